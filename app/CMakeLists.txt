@@ -2,8 +2,11 @@
 add_library(aquaform_app STATIC
   json_reader.cpp
   scene.cpp
+  scene_fields.cpp
   session.cpp
   output.cpp
+  sdf_command.cpp
+  compare_command.cpp
 )
 target_include_directories(aquaform_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(aquaform_app PUBLIC AQ_VERSION="${PROJECT_VERSION}")

@@ -1,17 +1,20 @@
 // The demo scenes, embedded so that `aquaform demo` runs from any folder; the same text as
-// scenes/dam_break_2d.json and scenes/dam_break_3d.json (tests/test_scene.cpp checks it).
+// scenes/casa_2d.json (the first paper's Figure 5: "2007" flows into "CASA") and
+// scenes/dam_break_3d.json (tests/test_scene.cpp checks it).
 #pragma once
 
 namespace aq::app {
 
-constexpr const char* k_demo_name_2d = "dam_break_2d";
+constexpr const char* k_demo_name_2d = "casa_2d";
 constexpr const char* k_demo_scene_2d = R"aqjson({
   "dim": 2,
-  "grid":   { "res": [128, 128], "size": [1.0, 1.0] },
-  "fluid":  { "model": "free_surface", "rho_liquid": 1000, "gravity": [0, -9.81] },
-  "source": { "box": { "min": [0.0, 0.0], "max": [0.2, 0.4] } },
-  "time":   { "frames": 60, "fps": 60, "cfl": 1.0 },
-  "output": { "frames": true, "masks": false, "every": 1 }
+  "grid":    { "res": [256, 256], "size": [1.0, 1.0] },
+  "fluid":   { "model": "free_surface", "rho_liquid": 1000, "gravity": [0, 0] },
+  "source":  { "text": "2007" },
+  "target":  [ { "text": "CASA" },
+               { "box": { "min": [0.06, 0.335], "max": [0.94, 0.375] } } ],
+  "control": { "method": "jump", "match_volume": "source" },
+  "time":    { "frames": 240, "fps": 30 }
 }
 )aqjson";
 

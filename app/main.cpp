@@ -1,5 +1,7 @@
 // The `aquaform` executable: the subcommands of INTERFACE.md "Commands" (CLI11 lives in this file only).
+#include "compare_command.h"
 #include "demo_scene.h"
+#include "sdf_command.h"
 #include "liquid_solver.h"
 #include "scene.h"
 #include "session.h"
@@ -74,7 +76,34 @@ int main(int argc, char** argv) {
     run->add_flag("--quiet", quiet, "No progress line: only warnings and the final summary");
     run->add_option("--threads", threads, "Number of OpenMP threads")->check(CLI::Range(1, 4096));
 
-    CLI::App* demo = app.add_subcommand("demo", "Run the built-in demo headless (for now the dam break)");
+    CLI::App* compare = app.add_subcommand(
+        "compare", "Run one scene once per control method: side-by-side picture, IoU curves and a table of final metrics");
+    CompareOptions cmp;
+    compare->add_option("SCENE", cmp.scene_path, "Scene file (.json); it needs a target")->required();
+    compare->add_option("--methods", cmp.methods, "Comma-separated control methods: jump, potential, feedback, none")
+        ->required()
+        ->delimiter(',')
+        ->allow_extra_args(false);
+    compare->add_option("--out", cmp.out, "Output folder, created with its parents (default: out/<scene name>_compare)");
+    compare->add_option("--set", cmp.sets, "Override a scene key in every run: KEY=VALUE (as for run); repeatable")
+        ->allow_extra_args(false)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    compare->add_option("--frames", cmp.frames, "Number of frames (overrides time.frames)")->check(CLI::PositiveNumber);
+    compare->add_flag("--quiet", cmp.quiet, "No progress lines: only the table on stdout");
+    compare->add_option("--threads", threads, "Number of OpenMP threads")->check(CLI::Range(1, 4096));
+
+    CLI::App* sdf = app.add_subcommand("sdf", "Signed distance of an image on a grid: inside area, range, a picture");
+    SdfOptions sdf_opts;
+    double sdf_threshold = -1;
+    sdf->add_option("INPUT", sdf_opts.input, "Image (PNG, JPG or BMP)")->required();
+    sdf->add_option("--res", sdf_opts.res, "Cells along the image's longest side")->required()->check(CLI::Range(2, 1 << 15));
+    sdf->add_option("--out", sdf_opts.out, "Write a picture of the signed distance (PNG)");
+    sdf->add_flag("--json", sdf_opts.json, "Print {inside_area, res, h, min, max} as JSON (pixels)");
+    CLI::Option* thr = sdf->add_option("--threshold", sdf_threshold, "Grey level 0..255 of the edge (default: Otsu)")
+                           ->check(CLI::Range(0.0, 255.0));
+    sdf->add_flag("--invert", sdf_opts.invert, "Dark pixels are inside");
+
+    CLI::App* demo = app.add_subcommand("demo", "Run the built-in demo headless: \"2007\" flows into \"CASA\" (2D)");
     std::string demo_out;
     int demo_dim = 2;
     demo->add_option("--out", demo_out, "Output folder (default: out/<demo name>)");
@@ -102,6 +131,14 @@ int main(int argc, char** argv) {
             if (*frames_opt) sets.push_back("time.frames=" + std::to_string(frames));
             const SceneConfig scene = load_scene(scene_path, sets);
             return run_scene(scene, run_options(scene, run_out, quiet));
+        }
+        if (*compare) {
+            set_threads(threads);
+            return run_compare(cmp);
+        }
+        if (*sdf) {
+            if (*thr) sdf_opts.threshold = sdf_threshold;
+            return run_sdf(sdf_opts);
         }
         if (*demo) {
             const bool three = demo_dim == 3;

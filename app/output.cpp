@@ -106,7 +106,9 @@ std::string metrics_csv(const std::vector<StepMetrics>& rows) {
 
 Json summary_json(const std::vector<StepMetrics>& rows, const RunInfo& info) {
     double advect = 0, reinit = 0, control = 0, solve = 0, tracker = 0, total = 0, max_div = 0, cg_iters = 0;
+    double ke_peak = 0;
     for (const auto& m : rows) {
+        ke_peak = std::max(ke_peak, m.kinetic_energy);
         advect += m.ms_advect;
         reinit += m.ms_reinit;
         control += m.ms_control;
@@ -136,6 +138,11 @@ Json summary_json(const std::vector<StepMetrics>& rows, const RunInfo& info) {
     j["max_div"] = rows.empty() ? Json(nullptr) : number_or_null(max_div);  // worst step of the run
     j["mean_cg_iters"] = rows.empty() ? Json(nullptr) : Json(cg_iters / n);
     j["kinetic_energy"] = last ? number_or_null(last->kinetic_energy) : Json(0.0);
+    j["kinetic_energy_peak"] = number_or_null(ke_peak);  // "at rest": kinetic_energy well under this
+    if (info.has_target) {
+        j["volume_ratio"] = info.volume_ratio;           // SPEC §3: reported whatever match_volume did
+        j["damping"] = info.damping;
+    }
     j["ms_per_step"] = rows.empty() ? Json(nullptr) : Json(total / n);
     j["control_cost_pct"] = total > 0 ? Json(100 * control / total) : Json(0.0);
     j["ms_setup"] = info.ms_setup;

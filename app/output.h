@@ -37,6 +37,8 @@ struct RunInfo {
     double ms_setup = 0;               // one-time set-up: initial and target signed distances
     double initial_volume = 0;         // m^D
     bool has_target = false;
+    double volume_ratio = 0;           // controlled volume / target volume after match_volume (0: no target)
+    double damping = 0;                // 1/s, the control damping in use
 };
 
 // summary.json: INTERFACE.md's keys (iou_target null without a target), plus ms_setup, the

@@ -37,9 +37,10 @@ const std::vector<std::pair<std::string, ControlPhase>> k_phases = {{"liquid", C
 const std::vector<std::pair<std::string, InsideLaw>> k_laws = {{"linear", InsideLaw::Linear},
                                                                {"negative_tension", InsideLaw::NegativeTension}};
 
-// Item kinds of later issues: recognised so that they get "not supported yet" rather than "unknown key".
-const std::vector<std::string> k_later_kinds = {"image", "text", "mesh", "sketch"};
 const std::vector<std::string> k_kinds = {"box", "sphere", "ellipsoid", "pool"};
+const std::vector<std::string> k_picture_kinds = {"image", "text", "sketch"};
+const std::vector<std::pair<std::string, sim2d::Fit>> k_fits = {{"contain", sim2d::Fit::Contain},
+                                                                 {"fill", sim2d::Fit::Fill}};
 
 template <int D> Vec<D> to_vec(const std::vector<double>& v) {
     Vec<D> x;
@@ -55,12 +56,73 @@ template <int D> bool all_positive(const std::vector<double>& v) {
     return std::all_of(v.begin(), v.end(), [](double x) { return x > 0; });
 }
 
-template <int D> Shape<D> parse_shape_item(const std::string& origin, const Json& item, const std::string& path) {
-    if (item.is_object())
-        for (const auto& kind : k_later_kinds)
-            if (item.contains(kind))
+// An image, sketch or text item (SPEC §4; INTERFACE.md "Scene files"), 2D only.
+PictureItem parse_picture(const std::string& origin, const std::string& base_dir, const Json& item,
+                          const std::string& kind, const std::string& path, bool& subtract) {
+    PictureItem p;
+    const bool text = kind == "text";
+    std::vector<std::string> known = {kind, "fit", "margin", "subtract"};
+    for (const char* k : text ? std::vector<const char*>{"font_scale"} : std::vector<const char*>{"threshold", "invert"})
+        known.push_back(k);
+    const ObjectReader r(origin, item, path, known);
+    subtract = r.boolean("subtract", false);
+    sim2d::Placement place;
+    place.fit = enum_of(r.choice("fit", "contain", words_of(k_fits)), k_fits);
+    place.margin = r.number("margin", place.margin);
+    r.require(place.margin >= 0 && place.margin < 0.5, "margin", "expected a fraction of the domain in [0, 0.5)");
+    if (text) {
+        p.kind = PictureItem::Kind::Text;
+        p.text.text = r.string(kind, "");
+        r.require(!p.text.text.empty(), kind, "expected the text to write, a non-empty string");
+        p.text.font_scale = r.number("font_scale", p.text.font_scale);
+        r.require(p.text.font_scale > 0 && p.text.font_scale <= 1, "font_scale",
+                  "expected a size relative to the fitted text in (0, 1]");
+        p.text.place = place;
+        return p;
+    }
+    p.kind = kind == "image" ? PictureItem::Kind::Image : PictureItem::Kind::Sketch;
+    const std::string file = r.string(kind, "");
+    r.require(!file.empty(), kind, "expected the path of a PNG, JPG or BMP file");
+    namespace fs = std::filesystem;
+    const fs::path full = fs::path(file).is_absolute() ? fs::path(file) : fs::path(base_dir) / file;
+    std::error_code ec;
+    r.require(fs::is_regular_file(full, ec), kind,
+              "file '" + full.string() + "' not found (relative paths are relative to the scene file)");
+    p.image.path = fs::absolute(full, ec).lexically_normal().string();
+    if (const Json* t = r.find("threshold")) {
+        if (!(t->is_string() && *t == "otsu")) {
+            r.require(t->is_number(), "threshold", "expected \"otsu\" or a grey level in 0..255");
+            const double v = t->get<double>();
+            r.require(v >= 0 && v <= 255, "threshold", "expected \"otsu\" or a grey level in 0..255");
+            p.image.threshold = v;
+        }
+    }
+    p.image.invert = r.boolean("invert", false);
+    p.image.place = place;
+    return p;
+}
+
+template <int D>
+SceneItem<D> parse_shape_item(const std::string& origin, const std::string& base_dir, const Json& item,
+                              const std::string& path) {
+    if (item.is_object()) {
+        if (item.contains("mesh"))
+            throw InputError(origin + ": key '" + path + ".mesh': mesh items are not supported yet (3D mesh targets "
+                                                         "come with a later issue); use box, sphere, ellipsoid or pool");
+        for (const auto& kind : k_picture_kinds) {
+            if (!item.contains(kind)) continue;
+            if (D != 2)
                 throw InputError(origin + ": key '" + path + "." + kind + "': " + kind +
-                                 " items are not supported yet (issue #4); use box, sphere, ellipsoid or pool");
+                                 " items are 2D; in 3D use box, sphere, ellipsoid or pool");
+            for (const auto& other : k_kinds)
+                if (item.contains(other))
+                    throw InputError(origin + ": key '" + path + "': has both '" + kind + "' and '" + other +
+                                     "'; use a list for several shapes");
+            SceneItem<D> s;
+            s.picture = parse_picture(origin, base_dir, item, kind, path, s.subtract);
+            return s;
+        }
+    }
     std::vector<std::string> known = k_kinds;
     known.push_back("subtract");
     const ObjectReader r(origin, item, path, known);
@@ -71,7 +133,7 @@ template <int D> Shape<D> parse_shape_item(const std::string& origin, const Json
         throw InputError(origin + ": key '" + path + "' = " + brief(item) +
                          ": expected exactly one of box, sphere, ellipsoid, pool (plus \"subtract\"); "
                          "use a list for several shapes");
-    Shape<D> s;
+    SceneItem<D> s;
     s.subtract = r.boolean("subtract", false);
     const std::string& kind = present.front();
     const std::string sub = r.path_of(kind);
@@ -106,15 +168,17 @@ template <int D> Shape<D> parse_shape_item(const std::string& origin, const Json
     return s;
 }
 
-template <int D> std::vector<Shape<D>> parse_shapes(const std::string& origin, const Json& j, const std::string& path) {
-    std::vector<Shape<D>> shapes;
+template <int D>
+std::vector<SceneItem<D>> parse_shapes(const std::string& origin, const std::string& base_dir, const Json& j,
+                                       const std::string& path) {
+    std::vector<SceneItem<D>> shapes;
     if (j.is_array()) {
         if (j.empty())
             throw InputError(origin + ": key '" + path + "' = []: expected a shape or a non-empty list of shapes");
         for (size_t i = 0; i < j.size(); ++i)
-            shapes.push_back(parse_shape_item<D>(origin, j[i], path + "[" + std::to_string(i) + "]"));
+            shapes.push_back(parse_shape_item<D>(origin, base_dir, j[i], path + "[" + std::to_string(i) + "]"));
     } else {
-        shapes.push_back(parse_shape_item<D>(origin, j, path));
+        shapes.push_back(parse_shape_item<D>(origin, base_dir, j, path));
     }
     if (shapes.front().subtract)
         throw InputError(origin + ": key '" + path + (j.is_array() ? "[0]" : "") +
@@ -122,8 +186,29 @@ template <int D> std::vector<Shape<D>> parse_shapes(const std::string& origin, c
     return shapes;
 }
 
-template <int D> Json shape_json(const Shape<D>& s) {
+Json picture_json(const PictureItem& p) {
     Json item;
+    const sim2d::Placement& place = p.kind == PictureItem::Kind::Text ? p.text.place : p.image.place;
+    if (p.kind == PictureItem::Kind::Text) {
+        item["text"] = p.text.text;
+        item["font_scale"] = p.text.font_scale;
+    } else {
+        item[p.kind == PictureItem::Kind::Image ? "image" : "sketch"] = p.image.path;
+        item["threshold"] = p.image.threshold ? Json(*p.image.threshold) : Json("otsu");
+        item["invert"] = p.image.invert;
+    }
+    item["fit"] = word_of(place.fit, k_fits);
+    item["margin"] = place.margin;
+    return item;
+}
+
+template <int D> Json shape_json(const SceneItem<D>& s) {
+    Json item;
+    if (s.picture) {
+        item = picture_json(*s.picture);
+        if (s.subtract) item["subtract"] = true;
+        return item;
+    }
     using Kind = typename Shape<D>::Kind;
     switch (s.kind) {
     case Kind::Box: item["box"] = {{"min", vec_json<D>(s.a)}, {"max", vec_json<D>(s.b)}}; break;
@@ -135,7 +220,7 @@ template <int D> Json shape_json(const Shape<D>& s) {
     return item;
 }
 
-template <int D> Json shapes_json(const std::vector<Shape<D>>& shapes) {
+template <int D> Json shapes_json(const std::vector<SceneItem<D>>& shapes) {
     if (shapes.empty()) return nullptr;
     if (shapes.size() == 1) return shape_json<D>(shapes.front());
     Json list = Json::array();
@@ -203,8 +288,9 @@ template <int D> void parse_dim_part(const ObjectReader& top, const Json& scene,
     if (!top.has("source"))
         throw InputError(origin + ": key 'source' is missing; every scene needs a source, e.g. "
                                   "{\"box\": {\"min\": [0, 0], \"max\": [0.25, 0.5]}}");
-    part.source = parse_shapes<D>(origin, scene["source"], "source");
-    if (top.has("target")) part.target = parse_shapes<D>(origin, scene["target"], "target");
+    part.source = parse_shapes<D>(origin, c.base_dir, scene["source"], "source");
+    if (top.has("target") && !scene["target"].is_null())
+        part.target = parse_shapes<D>(origin, c.base_dir, scene["target"], "target");
 }
 
 template <int D> void dump_dim_part(const SceneConfig& c, Json& j) {
@@ -231,6 +317,7 @@ template <int D> void dump_dim_part(const SceneConfig& c, Json& j) {
     j["target"] = shapes_json<D>(part.target);
 }
 
+// After the fluid block: bubble mode depends on the fluid model.
 void parse_control(const ObjectReader& top, SceneConfig& c) {
     const Json empty = Json::object();
     const Json* json = top.find("control");
@@ -240,8 +327,12 @@ void parse_control(const ObjectReader& top, SceneConfig& c) {
     ControlConfig& k = c.control;
     k.method = enum_of(r.choice("method", "jump", words_of(k_methods)), k_methods);
     k.phase = enum_of(r.choice("phase", "liquid", words_of(k_phases)), k_phases);
-    r.require(k.phase == ControlPhase::Liquid, "phase",
-              "bubble mode (\"air\") comes with the jump control (not supported yet, issue #4); it will need fluid.model \"two_phase\"");
+    // Bubble mode needs air with a velocity of its own, and volume matching cannot scale bubbles.
+    const bool bubbles = k.phase == ControlPhase::Air;
+    const FluidModel model = c.dim == 2 ? c.d2.params.fluid.model : c.d3.params.fluid.model;
+    r.require(!bubbles || model == FluidModel::TwoPhase, "phase",
+              "bubble mode (\"air\") controls enclosed air, which needs fluid.model \"two_phase\"");
+    if (bubbles) k.match_volume = MatchVolume::Target;  // its default (SPEC §3 scales a liquid source only)
     k.inside_law = enum_of(r.choice("inside_law", "linear", words_of(k_laws)), k_laws);
     auto non_negative = [&r](const char* key, double& v) {
         v = r.number(key, v);
@@ -276,6 +367,8 @@ void parse_control(const ObjectReader& top, SceneConfig& c) {
             r.require(m->is_string() && (*m == "source" || *m == "target"), "match_volume", accepted);
             k.match_volume = *m == "source" ? MatchVolume::Source : MatchVolume::Target;
         }
+        r.require(!bubbles || k.match_volume != MatchVolume::Source, "match_volume",
+                  "\"source\" scales a liquid source; in bubble mode use \"target\" (the default there) or false");
     }
 }
 
@@ -521,6 +614,12 @@ std::vector<std::string> scene_warnings(const SceneConfig& scene) {
     if (tp && gfm == GfmVariant::Modified && std::max(ratio, 1 / ratio) > 10)
         w.push_back(scene.file + ": fluid.gfm \"modified\" at a density ratio of " + std::to_string(int(std::lround(ratio))) +
                     ":1 diverges when the interface is oblique or curved (docs/validation.md); \"variable\" is exact");
+    // SPEC §1: the negative-tension law amplifies short waves; it is capped at |J| <= k_in h.
+    if (scene.has_target() && scene.control.method == ControlMethod::Jump &&
+        scene.control.inside_law == InsideLaw::NegativeTension)
+        w.push_back(scene.file + ": control.inside_law \"negative_tension\" amplifies short surface waves; it is "
+                                 "capped at |J| <= k_in h = " + std::to_string(scene.control.k_in * scene.cell_size()) +
+                    " Pa and may leave a ragged surface; \"linear\" is the stable law");
     return w;
 }
 

@@ -3,6 +3,7 @@
 #include "grid.h"
 #include "params.h"
 #include "shapes.h"
+#include "target_image.h"
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -27,27 +28,8 @@ struct ResourceError : std::runtime_error {
     static constexpr int exit_code = 3;
 };
 
-// The "control" block (SPEC §3). Parsed and kept for the control issues; nothing reads it yet.
-enum class ControlMethod { Jump, Potential, Feedback, None };
-enum class ControlPhase { Liquid, Air };
-enum class InsideLaw { Linear, NegativeTension };
-enum class MatchVolume { Source, Target, Off };
-
-struct ControlConfig {
-    ControlMethod method = ControlMethod::Jump;
-    ControlPhase phase = ControlPhase::Liquid;
-    double k_out = 5000;               // Pa/m
-    double k_in = 5000;                // Pa/m
-    InsideLaw inside_law = InsideLaw::Linear;
-    double sigma_c = 0;                // N/m, negative_tension law
-    std::optional<double> j_max;       // Pa; none: no clamp
-    double ramp_time = 0.2;            // s
-    std::optional<double> damping;     // 1/s; none: "auto" (SPEC §3's default)
-    MatchVolume match_volume = MatchVolume::Source;
-    double k_ext = 50;                 // 1/s^2, potential baseline
-    double k_s = 50;                   // 1/s^2, feedback baseline
-    double k_v = 2;                    // 1/s, feedback baseline
-};
+// The "control" block: SPEC §3's parameters, owned by the solver's parameter structs.
+using ControlConfig = ControlParams;
 
 struct TimeConfig {
     int frames = 120;                  // the run lasts frames / fps seconds
@@ -60,11 +42,25 @@ struct OutputConfig {
     int every = 1;                     // write every n-th frame; output frame n is at t = n every / fps
 };
 
+// A picture item of a source or target (2D; SPEC §4): turned into a signed distance by sim2d.
+struct PictureItem {
+    enum class Kind { Image, Text, Sketch };  // a sketch is an image of painted strokes
+    Kind kind = Kind::Image;
+    sim2d::ImageSpec image;            // image and sketch; the path is absolute once parsed
+    sim2d::TextSpec text;
+};
+
+// One item of a source or target list: an analytic shape, or (with `picture`) a picture whose
+// Shape part carries only `subtract`.
+template <int D> struct SceneItem : Shape<D> {
+    std::optional<PictureItem> picture;
+};
+
 // What depends on the dimension; only the part of SceneConfig::dim is filled.
 template <int D> struct SceneDim {
-    SolverParams<D> params;            // fluid, walls, cfl
-    std::vector<Shape<D>> source;      // never empty once parsed
-    std::vector<Shape<D>> target;      // empty: no target
+    SolverParams<D> params;            // fluid, walls, cfl (the control is SceneConfig::control)
+    std::vector<SceneItem<D>> source;  // never empty once parsed
+    std::vector<SceneItem<D>> target;  // empty: no target
 };
 
 struct SceneConfig {

@@ -6,6 +6,7 @@
 #include "marching_cubes.h"
 #include "obj_io.h"
 #include "output.h"
+#include "scene_fields.h"
 #include "shapes.h"
 
 #include <nlohmann/json.hpp>
@@ -33,8 +34,11 @@ const SceneConfig& checked(const SceneConfig& scene) {
     return scene;
 }
 
-template <int D> bool has_inside(const CellField<D>& phi) {
-    return std::any_of(phi.data.begin(), phi.data.end(), [](Real v) { return v < 0; });
+// The solver's parameters: the dimension's part of the scene with its control block.
+template <int D> SolverParams<D> solver_params(const SceneConfig& scene) {
+    SolverParams<D> p = scene.part<D>().params;
+    p.control = scene.control;
+    return p;
 }
 
 std::string format_time(double t) {
@@ -47,22 +51,16 @@ std::string format_time(double t) {
 
 template <int D>
 Session<D>::Session(const SceneConfig& scene)
-    : scene_(checked(scene)), solver_(scene_.grid<D>(), scene_.part<D>().params) {
+    : scene_(checked(scene)), solver_(scene_.grid<D>(), solver_params<D>(scene_)) {
     const auto t0 = Clock::now();
-    const GridShape<D> grid = scene_.grid<D>();
-    const SceneDim<D>& part = scene_.part<D>();
-    CellField<D> phi = shapes_sdf_field(grid, part.source);
-    if (!has_inside(phi))
-        throw InputError(scene_.file + ": key 'source': the shapes hold no liquid inside the domain [0, size]; "
-                                       "move them inside the grid");
-    solver_.set_liquid(phi);
-    solver_.set_velocity(FaceField<D>(grid));
-    if (!part.target.empty()) {
-        CellField<D> target = shapes_sdf_field(grid, part.target);
-        if (!has_inside(target))
-            throw InputError(scene_.file + ": key 'target': the shapes cover no cell of the domain [0, size]");
-        solver_.set_target(target);
+    ControlSetup<D> setup = control_setup<D>(scene_);
+    if (setup.target) {  // first: the control decides how the liquid's distances are computed
+        solver_.set_target(*setup.target);
+        solver_.set_control_target(*setup.control_target);
+        volume_ratio_ = setup.volume_ratio();
     }
+    solver_.set_liquid(setup.liquid);
+    solver_.set_velocity(FaceField<D>(scene_.grid<D>()));
     ms_setup_ = 1000 * seconds_since(t0);
 }
 
@@ -201,6 +199,34 @@ private:
     Clock::time_point last_{};
 };
 
+// SPEC §3: under gravity the controlled surface sags by about rho g H / k over a target H tall;
+// k >= 2 rho g H / h holds it within half a cell. Says so when the scene's gain is below that.
+template <int D> std::string gravity_note(const Session<D>& session) {
+    const LiquidSolver<D>& solver = session.solver();
+    const ControlParams& c = solver.params().control;
+    const Real g = solver.params().fluid.gravity.norm();
+    if (!solver.control_active() || c.method != ControlMethod::Jump || !(g > 0) || !solver.target()) return "";
+    const CellField<D>& target = *solver.target();
+    int axis = 0;
+    solver.params().fluid.gravity.cwiseAbs().maxCoeff(&axis);
+    Real lo = std::numeric_limits<Real>::infinity(), hi = -lo;
+    for (Index i = 0; i < target.shape.n_cells(); ++i)
+        if (target[i] < 0) {
+            const Real y = target.shape.cell_center(target.shape.coord(i))[axis];
+            lo = std::min(lo, y);
+            hi = std::max(hi, y);
+        }
+    const Real H = hi - lo + target.shape.h, h = target.shape.h, rho = solver.params().fluid.rho_liquid;
+    const Real k = std::min(c.k_out, c.k_in), need = 2 * rho * g * H / h;
+    if (k >= need) return "";
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "under gravity the surface sags about rho g H / k = %.3g m (%.1f cells) over the target's %.2f m; "
+                  "k_out = k_in >= %.3g Pa/m holds it within half a cell (SPEC §3)",
+                  rho * g * H / k, rho * g * H / (k * h), H, need);
+    return buf;
+}
+
 template <int D> int run_dim(const SceneConfig& scene, const RunOptions& options) {
     const auto t_start = Clock::now();
     Session<D> session(scene);  // everything is validated and allocated before the first file
@@ -216,12 +242,17 @@ template <int D> int run_dim(const SceneConfig& scene, const RunOptions& options
     info.has_target = scene.has_target();
     info.initial_volume = session.solver().initial_volume();
     info.ms_setup = session.ms_setup();
+    info.volume_ratio = session.volume_ratio();
+    info.damping = session.solver().damping_rate();
     auto write_record = [&]() {
         info.sim_time = session.time();
         info.wall_s = seconds_since(t_start);
         write_text_atomic(dir + "/metrics.csv", metrics_csv(session.metrics()));
         write_text_atomic(dir + "/summary.json", dump_pretty(summary_json(session.metrics(), info)));
     };
+
+    if (!options.quiet)
+        if (const std::string note = gravity_note(session); !note.empty()) std::printf("aquaform: note: %s\n", note.c_str());
 
     SignalGuard signals;
     Progress progress(options.progress && !options.quiet);

@@ -37,6 +37,8 @@ public:
 
     const std::vector<StepMetrics>& metrics() const { return metrics_; }
     double ms_setup() const { return ms_setup_; }
+    // Controlled volume over target volume after control.match_volume (SPEC §3); 0 without a target.
+    double volume_ratio() const { return volume_ratio_; }
 
     // DIR/frames/NNNN.png|.obj (output.frames) and DIR/masks/NNNN.png (output.masks) of the current
     // state; the folders must exist. Throws std::runtime_error when a file cannot be written.
@@ -51,6 +53,7 @@ private:
     int frame_ = 0;
     Real t_ = 0;
     double ms_setup_ = 0;
+    double volume_ratio_ = 0;
 };
 
 struct RunOptions {

@@ -2,6 +2,7 @@
 add_library(aquaform_sim2d STATIC
   frame_image.cpp
   plot.cpp
+  target_image.cpp
 )
 target_include_directories(aquaform_sim2d PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(aquaform_sim2d SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

@@ -12,6 +12,9 @@ add_library(aquaform_core STATIC
   kinematic.cpp
   particle_level_set.cpp
   viscosity.cpp
+  air_pockets.cpp
+  control.cpp
+  volume_match.cpp
   liquid_solver.cpp
   simplex_mesh.cpp
 )

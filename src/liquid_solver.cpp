@@ -2,6 +2,8 @@
 #include "liquid_solver.h"
 
 #include "advect.h"
+#include "air_pockets.h"
+#include "control.h"
 #include "extrapolate.h"
 #include "interpolate.h"
 #include "kinematic.h"
@@ -51,6 +53,41 @@ template <int D> void LiquidSolver<D>::set_velocity(const FaceField<D>& u) {
 
 template <int D> void LiquidSolver<D>::set_target(const CellField<D>& phi_target) { target_ = phi_target; }
 
+template <int D> void LiquidSolver<D>::set_control_target(const CellField<D>& phi_control) {
+    control_target_ = phi_control;
+    // The target's size for the auto damping: its largest extent (SPEC §3).
+    Vec<D> lo = Vec<D>::Constant(std::numeric_limits<Real>::infinity()), hi = -lo;
+    for (Index i = 0; i < grid_.n_cells(); ++i)
+        if (phi_control[i] < 0) {
+            const Vec<D> x = grid_.cell_center(grid_.coord(i));
+            lo = lo.cwiseMin(x);
+            hi = hi.cwiseMax(x);
+        }
+    target_size_ = (hi - lo).maxCoeff() > 0 ? (hi - lo).maxCoeff() + grid_.h : grid_.h;
+}
+
+template <int D> bool LiquidSolver<D>::control_active() const {
+    return control_target_ && params_.control.method != ControlMethod::None &&
+           params_.fluid.model != FluidModel::Kinematic;
+}
+
+template <int D> Real LiquidSolver<D>::damping_rate() const {
+    const ControlParams& c = params_.control;
+    if (c.damping) return *c.damping;
+    // SPEC §3's default for the jump, and for the potential field (a potential too, which would
+    // slosh for ever just the same); the feedback force has its own damping k_v.
+    if (!control_active() || c.method == ControlMethod::Feedback) return 0;
+    return auto_damping(c.k_out, params_.fluid.rho_liquid, target_size_);
+}
+
+template <int D> bool LiquidSolver<D>::bubble_mode() const {
+    return params_.control.phase == ControlPhase::Air && params_.fluid.model == FluidModel::TwoPhase;
+}
+
+template <int D> std::vector<char> LiquidSolver<D>::pockets() const {
+    return enclosed_air<D>(phi_, params_.walls, params_.fluid.gravity);
+}
+
 template <int D> Real LiquidSolver<D>::max_dt() const {
     const FluidParams<D>& f = params_.fluid;
     Real speed = max_face_speed(u_);
@@ -74,6 +111,9 @@ template <int D> Real LiquidSolver<D>::max_dt() const {
         const Real pi = std::acos(Real(-1)), h = grid_.h;
         dt = std::min(dt, std::sqrt((f.rho_liquid + air_density()) * h * h * h / (4 * pi * f.sigma)));
     }
+    if (control_active()) dt = std::min(dt, control_max_dt(params_.control, f.rho_liquid + air_density(), grid_.h));
+    const Real rate = damping_rate();
+    if (rate > 0) dt = std::min(dt, 1 / rate);  // the damping factor exp(-rate dt) stays above 1/e
     return dt;
 }
 
@@ -105,7 +145,23 @@ template <int D> StepMetrics LiquidSolver<D>::step(Real dt) {
         apply_viscosity(dt, m);
         enforce_walls();
         t0 = Clock::now();
-        project(dt, m);                           // step 5
+        // Bubble mode controls the enclosed air only (SPEC §3), found afresh every step; the
+        // liquid around each pocket gets the same J, so the mask is grown by the J band.
+        std::vector<char> controlled;
+        const bool bubbles = control_active() && params_.control.phase == ControlPhase::Air;
+        if (bubbles) controlled = dilate(grid_, pockets(), 2);
+        const std::vector<char>* mask = bubbles ? &controlled : nullptr;
+        const bool jump = control_active() && params_.control.method == ControlMethod::Jump;
+        if (control_active()) apply_control_forces(dt, mask);  // the baselines and the damping
+        CellField<D> J;
+        if (jump) {
+            J = CellField<D>(grid_, 0);
+            control_jump(J, mask);
+        }
+        m.ms_control = ms_since(t0);
+        if (params_.fluid.sigma > 0) surface_tension_jump(J);  // adds sigma kappa
+        t0 = Clock::now();
+        project(dt, jump || params_.fluid.sigma > 0 ? &J : nullptr, m);  // step 5
         m.ms_solve = ms_since(t0);
         if (params_.fluid.model == FluidModel::FreeSurface) {
             extrapolate_velocity();               // step 6: only the free surface has an air to fill
@@ -142,8 +198,13 @@ template <int D> bool LiquidSolver<D>::use_air_particles() const { return params
 
 // Surface tension needs the curvature, which only second-order distances two cells either side of
 // the interface give (docs/design.md); without it the first-order sweep keeps the tested figures.
+// The jump control needs them too: J = k phiT is constant along a surface at rest on the target
+// only when phi is a distance there as phiT is (a drop in a concentric target moved at 2e-3 m/s
+// under a 500 Pa jump with the first-order distances, 2e-5 m/s with these; tests/test_control.cpp).
 template <int D> bool LiquidSolver<D>::high_order_reinit() const {
-    return params_.level_set.high_order || (params_.fluid.sigma > 0 && params_.fluid.model != FluidModel::Kinematic);
+    const bool jump = control_active() && params_.control.method == ControlMethod::Jump;
+    return params_.level_set.high_order || jump ||
+           (params_.fluid.sigma > 0 && params_.fluid.model != FluidModel::Kinematic);
 }
 
 template <int D> void LiquidSolver<D>::reinitialize() {
@@ -179,23 +240,30 @@ template <int D> void LiquidSolver<D>::apply_viscosity(Real dt, StepMetrics& m) 
     }
 }
 
+template <int D> void LiquidSolver<D>::apply_control_forces(Real dt, const std::vector<char>* controlled) {
+    apply_control_force(u_, phi_, *control_target_, params_.control, t_, dt, controlled);
+    damp_velocity(u_, phi_, damping_rate(), dt, params_.fluid.model == FluidModel::FreeSurface);
+    enforce_walls();
+}
+
+template <int D> void LiquidSolver<D>::control_jump(CellField<D>& J, const std::vector<char>* controlled) const {
+    add_control_jump(phi_, *control_target_, params_.control, t_, controlled, J);
+}
+
 template <int D> void LiquidSolver<D>::surface_tension_jump(CellField<D>& J) const {
-    // J_sigma = sigma kappa at the cell centres next to the interface (SPEC §2); the assembly
+    // Adds J_sigma = sigma kappa at the cell centres next to the interface (SPEC §2); the assembly
     // interpolates it to each crossing. Only cells with a neighbour across the interface matter.
     const Real sigma = params_.fluid.sigma;
-    J = CellField<D>(grid_, 0);
+    if (J.data.empty()) J = CellField<D>(grid_, 0);
     const Real band = 2 * grid_.h;
     for_each_cell(grid_, [&](const IVec<D>& c, Index i) {
-        if (std::abs(phi_[i]) < band) J[i] = sigma * curvature(phi_, c);
+        if (std::abs(phi_[i]) < band) J[i] += sigma * curvature(phi_, c);
     });
 }
 
-template <int D> void LiquidSolver<D>::project(Real dt, StepMetrics& m) {
+template <int D> void LiquidSolver<D>::project(Real dt, const CellField<D>* Jp, StepMetrics& m) {
     const FluidParams<D>& f = params_.fluid;
     const PressureParams& pp = params_.pressure;
-    CellField<D> J;
-    if (f.sigma > 0) surface_tension_jump(J);
-    const CellField<D>* Jp = f.sigma > 0 ? &J : nullptr;
     if (f.model == FluidModel::TwoPhase) {
         // The modified GFM's [p_x] estimate (SPEC §2) reads the last pressure; the assembly is done
         // with it before the solve overwrites p_.
@@ -247,7 +315,7 @@ template <int D> void LiquidSolver<D>::prescribe_kinematic_velocity(Real t) {
 }
 
 template <int D> void LiquidSolver<D>::measure(StepMetrics& m) const {
-    const Overlap ov = overlap<D>(phi_, target_ ? &*target_ : nullptr);
+    const Overlap ov = overlap<D>(phi_, target_ && !bubble_mode() ? &*target_ : nullptr);
     m.volume = ov.a;
     m.volume_error_pct = volume0_ > 0 ? 100 * (ov.a - volume0_) / volume0_ : 0;
     // Kinetic energy and speed over the fluid cells: the liquid, and in the two-phase model the air
@@ -274,14 +342,21 @@ template <int D> void LiquidSolver<D>::measure(StepMetrics& m) const {
         msg << "the simulation diverged at step " << m.step << " (t = " << m.t << " s): non-finite level set or velocity";
         throw SimulationError(msg.str());
     }
-    if (target_) {
-        m.iou_target = ov.iou();
-        // Mean |phiT| over the interface crossings of the cell edges, in cells (SPEC §9).
-        const std::vector<Crossing<D>> xs = interface_crossings(phi_);
-        Real sum = 0;
-        for (const Crossing<D>& x : xs) sum += std::abs(sample(*target_, x.x));
-        m.shape_error = xs.empty() ? std::numeric_limits<Real>::quiet_NaN() : sum / (Real(xs.size()) * grid_.h);
+    if (!target_) return;
+    // SPEC §9: in bubble mode the IoU is that of the enclosed air with the target, so the field
+    // measured is the pockets' air (negative inside them, positive everywhere else).
+    const CellField<D>* shape = &phi_;
+    CellField<D> bubbles;
+    if (bubble_mode()) {
+        bubbles = pocket_field(phi_, pockets());
+        shape = &bubbles;
     }
+    m.iou_target = bubble_mode() ? overlap<D>(*shape, &*target_).iou() : ov.iou();
+    // Mean |phiT| over the interface crossings of the cell edges, in cells (SPEC §9).
+    const std::vector<Crossing<D>> xs = interface_crossings(*shape);
+    Real sum = 0;
+    for (const Crossing<D>& x : xs) sum += std::abs(sample(*target_, x.x));
+    m.shape_error = xs.empty() ? std::numeric_limits<Real>::quiet_NaN() : sum / (Real(xs.size()) * grid_.h);
 }
 
 template class LiquidSolver<2>;

@@ -8,6 +8,7 @@
 #include "step_metrics.h"
 
 #include <optional>
+#include <vector>
 #include <stdexcept>
 
 namespace aq {
@@ -24,9 +25,20 @@ public:
     void set_velocity(const FaceField<D>& u);
     // Optional target signed distance for iou_target and shape_error (SPEC §9).
     void set_target(const CellField<D>& phi_target);
+    // The signed distance the control of params().control acts towards (SPEC §3): the target,
+    // or the target shifted to the liquid's volume (match_volume "target"). Without one, or with
+    // method "none", no control acts. Set it before set_liquid: the jump control redistances
+    // phi to second order (see high_order_reinit).
+    void set_control_target(const CellField<D>& phi_control);
+    bool control_active() const;
+    // The damping rate in use, 1/s: control.damping, or SPEC §3's default for this target.
+    Real damping_rate() const;
+    // Bubble mode: the enclosed air cells (air_pockets.h) of the current state.
+    std::vector<char> pockets() const;
+    bool bubble_mode() const;          // control.phase "air" in the two-phase model
 
-    // Largest stable step: the CFL condition and the surface-tension limit (SPEC §1 step 1;
-    // viscosity is implicit and sets none).
+    // Largest stable step: the CFL condition, the surface-tension and control-stiffness limits
+    // (SPEC §1 step 1; viscosity is implicit and sets none).
     Real max_dt() const;
     // One step of SPEC §1; returns the metrics of §9. Throws SimulationError on divergence.
     StepMetrics step(Real dt);
@@ -49,10 +61,12 @@ private:
     bool use_air_particles() const;
     void apply_gravity(Real dt);
     void apply_viscosity(Real dt, StepMetrics& m);
+    void apply_control_forces(Real dt, const std::vector<char>* controlled);
     void surface_tension_jump(CellField<D>& J) const;
+    void control_jump(CellField<D>& J, const std::vector<char>* controlled) const;
     Real air_density() const;
     bool high_order_reinit() const;
-    void project(Real dt, StepMetrics& m);
+    void project(Real dt, const CellField<D>* J, StepMetrics& m);
     void extrapolate_velocity();
     void enforce_walls();
     void prescribe_kinematic_velocity(Real t);
@@ -64,6 +78,8 @@ private:
     FaceField<D> u_;
     CellField<D> p_;
     std::optional<CellField<D>> target_;
+    std::optional<CellField<D>> control_target_;
+    Real target_size_ = 0;             // m: the control target's largest extent, for the auto damping
     ParticleLevelSet<D> particles_;
     PoissonSystem<D> system_;
     PcgSolver<D> pcg_;

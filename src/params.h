@@ -4,6 +4,7 @@
 #include "types.h"
 
 #include <array>
+#include <optional>
 
 namespace aq {
 
@@ -51,12 +52,35 @@ struct ParticleLevelSetParams {
     int reseed_every = 20;           // steps between reseedings of the band
 };
 
+// Target control (SPEC §3: the first paper's pressure jump; §3.2: the external-force baselines).
+enum class ControlMethod { Jump, Potential, Feedback, None };
+enum class ControlPhase { Liquid, Air };            // air: bubble mode, two-phase only
+enum class InsideLaw { Linear, NegativeTension };
+enum class MatchVolume { Source, Target, Off };     // applied once, when the scene is set up
+
+struct ControlParams {
+    ControlMethod method = ControlMethod::Jump;
+    ControlPhase phase = ControlPhase::Liquid;
+    Real k_out = 5000;               // Pa/m: J = k_out d where the surface is outside the target (d > 0)
+    Real k_in = 5000;                // Pa/m: J = k_in d inside it (d <= 0), linear law
+    InsideLaw inside_law = InsideLaw::Linear;
+    Real sigma_c = 0;                // N/m: J = -sigma_c kappa inside the target, negative_tension law
+    std::optional<Real> j_max;       // Pa clamp of |J_control|; none by default (SPEC §3)
+    Real ramp_time = 0.2;            // s over which the gains ramp in linearly
+    std::optional<Real> damping;     // 1/s in the band |phi| < 3h; none: "auto" = sqrt(k_out / (rho L))
+    MatchVolume match_volume = MatchVolume::Source;
+    Real k_ext = 50;                 // 1/s^2, potential-field baseline (Hong & Kim 2004)
+    Real k_s = 50;                   // 1/s^2, feedback baseline (Shi & Yu 2005)
+    Real k_v = 2;                    // 1/s, feedback baseline's velocity damping
+};
+
 template <int D> struct SolverParams {
     FluidParams<D> fluid;
     std::array<WallType, D> walls{};  // free slip by default
     PressureParams pressure;
     LevelSetParams level_set;
     ParticleLevelSetParams particles;
+    ControlParams control;            // acts once a control target is set (LiquidSolver::set_control_target)
     Real cfl = 1.0;                   // CFL number C of SPEC §1 step 1 (2 loses 4x more volume in a splash)
 };
 

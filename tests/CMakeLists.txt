@@ -20,6 +20,10 @@ add_executable(aquaform_tests
   test_two_phase.cpp
   test_surface_tension.cpp
   test_rising_bubble.cpp
+  test_target_image.cpp
+  test_compare.cpp
+  test_control.cpp
+  test_targets_2d.cpp
 )
 target_link_libraries(aquaform_tests PRIVATE aquaform_app doctest::doctest aq_warnings)
 target_compile_definitions(aquaform_tests PRIVATE

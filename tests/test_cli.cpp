@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
@@ -149,7 +150,7 @@ TEST_CASE("cli: more bad input, each one line with nothing written") {
     CHECK(contains(expect_bad(k_small, 2, "--set grid.res=[32,-1]"), "'grid.res'"));
     CHECK(contains(expect_bad(k_small, 2, "--frames 0"), "'time.frames'"));
     CHECK(contains(expect_bad(k_small, 2, "--set nokey"), "KEY=VALUE"));
-    CHECK(contains(expect_bad(R"({"source": {"image": "a.png"}})", 2), "issue #4"));
+    CHECK(contains(expect_bad(R"({"source": {"image": "a.png"}})", 2), "not found"));
     CHECK(contains(expect_bad(R"({"fluid": {"model": "two_phase", "rho_air": 0.05}, "source": {"pool": {"height": 0.2}}})", 2),
                    "beyond 1e4"));
     CHECK(contains(expect_bad(R"({"fluid": {"sigma": -0.07}, "source": {"pool": {"height": 0.2}}})", 2), "'fluid.sigma'"));
@@ -162,6 +163,70 @@ TEST_CASE("cli: more bad input, each one line with nothing written") {
     write_text(tmp / "s.json", R"({"source": {"pool": {"height": -1}}})");
     CHECK(run_exe(tmp, "run " + quote(tmp / "s.json") + " --out " + quote(tmp / "new/out")).code == 2);
     CHECK_FALSE(fs::exists(tmp / "new"));
+}
+
+TEST_CASE("cli: pictures that are not usable exit 2 naming the file and the problem, writing nothing") {
+    TempDir files;
+    write_text(files / "notes.png", "these are not pixels\n");
+    write_text(files / "empty.png", "");
+    auto scene_with = [&](const std::string& file, const std::string& extra = "") {
+        return R"({"source": {"pool": {"height": 0.3}}, "target": {"image": ")" + files / file + "\"" + extra + "}}";
+    };
+    std::string err = expect_bad(scene_with("notes.png"), 2);
+    CHECK(contains(err, "notes.png"));
+    CHECK(contains(err, "'target'"));
+    err = expect_bad(scene_with("empty.png"), 2);
+    CHECK(contains(err, "empty.png"));
+    CHECK(contains(err, "empty"));
+    err = expect_bad(scene_with("../no_such.png"), 2);
+    CHECK(contains(err, "not found"));
+    const std::string star = std::string(AQ_SOURCE_DIR) + "/scenes/images/star.png";
+    err = expect_bad(R"({"source": {"pool": {"height": 0.3}}, "target": {"image": ")" + star + R"(", "threshold": 256}})", 2);
+    CHECK(contains(err, "'target.threshold'"));
+    // A threshold above every pixel leaves an all-black mask: named, with what to do.
+    err = expect_bad(R"({"source": {"pool": {"height": 0.3}}, "target": {"image": ")" + star + R"(", "threshold": 255}})", 2);
+    CHECK(contains(err, "star.png"));
+}
+
+TEST_CASE("cli: sdf prints the inside area of an image, as a line or as JSON, and draws it") {
+    TempDir tmp;
+    const std::string star = std::string(AQ_SOURCE_DIR) + "/scenes/images/star.png";
+    Result r = run_exe(tmp, "sdf " + quote(star) + " --res 128 --json");
+    REQUIRE(r.code == 0);
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    // The star of scripts/make_target_images.py: 10 vertices at radii 0.42 and 0.17 of 512 px,
+    // area = 5 R r sin(36 deg) in unit coordinates.
+    const double exact = 5 * 0.42 * 0.17 * std::sin(M_PI / 5) * 512 * 512;
+    CHECK(j["inside_area"].get<double>() == doctest::Approx(exact).epsilon(0.01));
+    CHECK(j["res"] == 128);
+    CHECK(j["h"].get<double>() == doctest::Approx(4.0));
+    r = run_exe(tmp, "sdf " + quote(star) + " --res 64 --out " + quote(tmp / "star_sdf.png"));
+    CHECK(r.code == 0);
+    CHECK(contains(r.out, "inside area"));
+    CHECK(fs::file_size(tmp / "star_sdf.png") > 1000);
+    r = run_exe(tmp, "sdf " + quote(tmp / "missing.png") + " --res 64");
+    CHECK(r.code == 2);
+    CHECK(n_lines(r.err) == 1);
+    CHECK(contains(r.err, "missing.png"));
+}
+
+TEST_CASE("cli: compare writes the table per method; a bad method exits 2 with one line") {
+    TempDir tmp;
+    write_text(tmp / "tiny.json", R"({"grid":{"res":[32,32]},"fluid":{"gravity":[0,0]},
+      "source":{"sphere":{"center":[0.4,0.5],"radius":0.15}},
+      "target":{"box":{"min":[0.35,0.35],"max":[0.65,0.65]}},"time":{"frames":3,"fps":30}})");
+    Result r = run_exe(tmp, "compare " + quote(tmp / "tiny.json") + " --methods jump,none --out " + quote(tmp / "cmp") +
+                                " --quiet");
+    CHECK(r.code == 0);
+    CHECK(contains(r.out, "| jump |"));
+    CHECK(contains(r.out, "| none |"));
+    CHECK_FALSE(contains(r.out, "aquaform: tiny:"));  // --quiet: the table only
+    CHECK(fs::is_regular_file(tmp / "cmp/compare.csv"));
+    r = run_exe(tmp, "compare " + quote(tmp / "tiny.json") + " --methods jump,vortex --out " + quote(tmp / "bad"));
+    CHECK(r.code == 2);
+    CHECK(n_lines(r.err) == 1);
+    CHECK(contains(r.err, "'vortex'"));
+    CHECK_FALSE(fs::exists(tmp / "bad"));
 }
 
 TEST_CASE("cli: --help, --version, and no arguments (no GUI yet)") {

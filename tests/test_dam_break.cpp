@@ -1,5 +1,6 @@
 // 2D dam break against Martin & Moyce (1952)'s surge-front positions (square column, n^2 = 2).
 #include "liquid_solver.h"
+#include "scene_fields.h"
 #include "scene.h"
 #include "plot.h"
 #include "shapes.h"
@@ -52,7 +53,7 @@ TEST_CASE("2D dam break front follows Martin & Moyce (1952), n^2 = 2") {
     const Real a = 0.2, g_acc = -scene.part<2>().params.fluid.gravity[1];
     REQUIRE(g_acc == doctest::Approx(9.81));
     LiquidSolver<2> solver(g, scene.part<2>().params);
-    solver.set_liquid(shapes_sdf_field<2>(g, scene.part<2>().source));
+    solver.set_liquid(app::items_sdf<2>(scene, scene.part<2>().source, "source"));
     REQUIRE(solver.initial_volume() == doctest::Approx(2 * a * a).epsilon(0.01));
 
     const std::vector<Point> ref = read_reference();

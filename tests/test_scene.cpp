@@ -8,11 +8,15 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 
 using namespace aq::app;
+using aq::ControlMethod;
+using aq::InsideLaw;
+using aq::MatchVolume;
 
 namespace {
 
@@ -109,7 +113,8 @@ TEST_CASE("scene: a three-entry grid.res means 3D, and shapes read three coordin
 }
 
 TEST_CASE("scene: the shipped scenes parse and survive the resolved round trip") {
-    for (const char* name : {"dam_break_2d", "dam_break_3d", "drop_in_pool_2d", "zalesak_2d", "single_vortex_2d"}) {
+    for (const char* name : {"dam_break_2d", "dam_break_3d", "drop_in_pool_2d", "zalesak_2d", "single_vortex_2d",
+                             "casa_2d", "star_2d", "star_gravity_2d", "bubbles_heart_2d", "compare_2d"}) {
         CAPTURE(name);
         const SceneConfig c = load_scene(std::string(AQ_SOURCE_DIR) + "/scenes/" + name + ".json");
         CHECK(c.name == name);
@@ -135,7 +140,7 @@ TEST_CASE("scene: the shipped scenes parse and survive the resolved round trip")
 TEST_CASE("scene: the embedded demo scenes are the files in scenes/") {
     for (int dim : {2, 3}) {
         CAPTURE(dim);
-        const std::string file = std::string(AQ_SOURCE_DIR) + "/scenes/dam_break_" + std::to_string(dim) + "d.json";
+        const std::string file = std::string(AQ_SOURCE_DIR) + (dim == 2 ? "/scenes/casa_2d.json" : "/scenes/dam_break_3d.json");
         CHECK(Json::parse(dim == 2 ? k_demo_scene_2d : k_demo_scene_3d) == Json::parse(read_text(file)));
         const SceneConfig c = load_scene_text(dim == 2 ? k_demo_scene_2d : k_demo_scene_3d,
                                               dim == 2 ? k_demo_name_2d : k_demo_name_3d);
@@ -232,16 +237,47 @@ TEST_CASE("scene: every validation error is one line naming the key and what is 
         CHECK(contains(error_of("{\"fluid\": {\"gfm\": \"best\"}, " + k_sphere + "}"), "modified"));
     }
     SUBCASE("later issues say so") {
-        CHECK(contains(error_of(R"({"source": {"image": "a.png", "threshold": "otsu"}})"), "not supported yet (issue #4)"));
-        CHECK(contains(error_of(R"({"source": {"text": "2007"}})"), "issue #4"));
         CHECK(contains(error_of("{\"target\": {\"mesh\": \"spot.obj\"}, " + k_sphere + "}"), "'target.mesh'"));
-        CHECK(contains(error_of("{\"control\": {\"phase\": \"air\"}, " + k_sphere + "}"), "issue #4"));
         CHECK(contains(error_of("{\"tracker\": {\"enabled\": true}, " + k_sphere + "}"), "only null"));
-        CHECK(contains(error_of("{\"control\": {\"phase\": \"air\"}, " + k_sphere + "}"), "two_phase"));
         CHECK(contains(error_of("{\"fluid\": {\"velocity\": \"rotation\"}, " + k_sphere + "}"), "kinematic"));
         CHECK(error_of("{\"control_mesh\": null, \"tracker\": null, \"waves\": null, \"target\": null, " + k_sphere +
                        "}") == "");
     }
+}
+
+TEST_CASE("scene: image, sketch and text items, and bubble mode's rules") {
+    const std::string star = std::string(AQ_SOURCE_DIR) + "/scenes/images/star.png";
+    const SceneConfig c = parse_text(R"({"source": {"text": "2007", "font_scale": 0.8}, "target": {"image": ")" + star +
+                                     R"(", "threshold": 100, "invert": false, "fit": "fill", "margin": 0}})");
+    REQUIRE(c.d2.target.size() == 1);
+    REQUIRE(c.d2.target[0].picture.has_value());
+    CHECK(c.d2.target[0].picture->kind == PictureItem::Kind::Image);
+    CHECK(c.d2.target[0].picture->image.threshold == 100.0);
+    CHECK(c.d2.target[0].picture->image.place.fit == aq::sim2d::Fit::Fill);
+    CHECK(c.d2.source[0].picture->text.text == "2007");
+    CHECK(c.d2.source[0].picture->text.font_scale == 0.8);
+    const SceneConfig again = parse_scene(Json::parse(scene_to_string(c)), "resolved", "other");
+    CHECK(scene_to_json(again) == scene_to_json(c));  // the resolved scene keeps the absolute path
+    // Relative paths resolve against the scene file's folder.
+    const SceneConfig s = load_scene(std::string(AQ_SOURCE_DIR) + "/scenes/star_2d.json");
+    CHECK(s.d2.target[0].picture->image.path == std::filesystem::path(star).lexically_normal().string());
+
+    CHECK(contains(error_of(R"({"source": {"image": "no_such.png"}})"), "'source.image'"));
+    CHECK(contains(error_of(R"({"source": {"image": "no_such.png"}})"), "not found"));
+    CHECK(contains(error_of(R"({"source": {"image": ")" + star + R"(", "threshold": 300}})"), "0..255"));
+    CHECK(contains(error_of(R"({"source": {"image": ")" + star + R"(", "threshold": "mean"}})"), "otsu"));
+    CHECK(contains(error_of(R"({"source": {"image": ")" + star + R"(", "fit": "stretch"}})"), "contain"));
+    CHECK(contains(error_of(R"({"source": {"text": ""}})"), "non-empty"));
+    CHECK(contains(error_of(R"({"source": {"text": "A", "colour": 1}})"), "font_scale"));  // the known keys
+    CHECK(contains(error_of(R"({"grid": {"res": [8, 8, 8]}, "source": {"text": "A"}})"), "2D"));
+    CHECK(contains(error_of(R"({"source": {"text": "A", "box": {"min": [0, 0], "max": [1, 1]}}})"), "both"));
+    // Bubble mode: two-phase only, and volume matching cannot scale bubbles.
+    CHECK(contains(error_of("{\"control\": {\"phase\": \"air\"}, " + k_sphere + "}"), "two_phase"));
+    const std::string tp = R"("fluid": {"model": "two_phase"}, )";
+    CHECK(parse_text("{" + tp + R"("control": {"phase": "air"}, )" + k_sphere + "}").control.match_volume ==
+          MatchVolume::Target);
+    CHECK(contains(error_of("{" + tp + R"("control": {"phase": "air", "match_volume": "source"}, )" + k_sphere + "}"),
+                   "bubble mode"));
 }
 
 TEST_CASE("scene: control keys are kept with their documented values") {

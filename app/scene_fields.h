@@ -1,0 +1,30 @@
+// A scene's sources and targets as signed distances on the grid, and the control's set-up
+// (SPEC.md §3 volume matching, §4 targets and sources).
+#pragma once
+#include "scene.h"
+
+namespace aq::app {
+
+// The union of the items in order, each subtracted one cut away (as shapes_sdf does), in metres,
+// negative inside. Picture items go through sim2d (SPEC §4); their errors become InputErrors
+// that name `key` ("source" or "target") and the file.
+template <int D> CellField<D> items_sdf(const SceneConfig& scene, const std::vector<SceneItem<D>>& items,
+                                        const std::string& key);
+
+// What the control starts from: the liquid (its source possibly scaled to the target's volume),
+// the target as given (for the metrics) and the target the control acts towards.
+template <int D> struct ControlSetup {
+    CellField<D> liquid;
+    std::optional<CellField<D>> target, control_target;
+    Real controlled_volume = 0;        // liquid volume, or the enclosed air's in bubble mode
+    Real target_volume = 0;
+    Real volume_ratio() const { return target_volume > 0 ? controlled_volume / target_volume : 0; }
+};
+
+// Builds the fields and applies control.match_volume (SPEC §3): "source" scales the source about
+// its centroid to the target's volume; "target" shifts the control target to the level that
+// encloses the controlled volume. InputError when the source holds no liquid (or, in bubble
+// mode, no enclosed air) or the target covers no cell.
+template <int D> ControlSetup<D> control_setup(const SceneConfig& scene);
+
+}  // namespace aq::app

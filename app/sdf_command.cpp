@@ -1,0 +1,182 @@
+// `aquaform sdf`: an image's signed distance on a grid around it, with its numbers and a picture
+// (INTERFACE.md "Commands"; the pipeline is SPEC §4's, in sim2d/target_image.h).
+#include "sdf_command.h"
+
+#include "atomic_file.h"
+#include "level_set.h"
+#include "output.h"
+#include "scene.h"
+#include "target_image.h"
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <ostream>
+
+namespace aq::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string lower_extension(const std::string& path) {
+    std::string ext = fs::path(path).extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return ext;
+}
+
+// Value and gradient of a cell field at x, bilinear between cell centres and continued linearly
+// over the half cell along the walls (a clamp there would flatten the distance's slope).
+struct Sample {
+    Real value;
+    Vec<2> gradient;
+};
+Sample sample_linear_extrapolated(const CellField<2>& f, const Vec<2>& x) {
+    const GridShape<2>& g = f.shape;
+    int i0[2];
+    Real t[2];
+    for (int a = 0; a < 2; ++a) {
+        const Real s = (x[a] - g.origin[a]) / g.h - 0.5;
+        const int n = g.res[a];
+        i0[a] = n < 2 ? 0 : std::clamp(int(std::floor(s)), 0, n - 2);
+        t[a] = n < 2 ? 0 : s - i0[a];
+    }
+    const int i1 = std::min(i0[0] + 1, g.res[0] - 1), j1 = std::min(i0[1] + 1, g.res[1] - 1);
+    const Real f00 = f(IVec<2>(i0[0], i0[1])), f10 = f(IVec<2>(i1, i0[1]));
+    const Real f01 = f(IVec<2>(i0[0], j1)), f11 = f(IVec<2>(i1, j1));
+    const Real b0 = f00 + t[0] * (f10 - f00), b1 = f01 + t[0] * (f11 - f01);
+    return {b0 + t[1] * (b1 - b0), Vec<2>((1 - t[1]) * (f10 - f00) + t[1] * (f11 - f01), b1 - b0) / g.h};
+}
+
+struct Rgb {
+    Real r, g, b;
+};
+Rgb mix(const Rgb& a, const Rgb& b, Real w) { return {a.r + w * (b.r - a.r), a.g + w * (b.g - a.g), a.b + w * (b.b - a.b)}; }
+
+// A diverging map (blue inside, red outside, white at the contour, each side scaled to its own
+// extreme), iso-lines every few cells and the zero contour in black, at least ~512 pixels wide. Lines are anti-aliased by their
+// distance in pixels, phi / |grad phi| (exact for a signed distance).
+cv::Mat sdf_picture(const CellField<2>& phi, Real lo, Real hi) {
+    const GridShape<2>& g = phi.shape;
+    const int ppc = std::max(1, int(std::ceil(512.0 / g.res[0])));
+    const int width = g.res[0] * ppc, height = g.res[1] * ppc;
+    const Real pixel = g.h / ppc;
+    const Real range_in = std::max(-lo, g.h), range_out = std::max(hi, g.h), range = std::max(range_in, range_out);
+    // Iso-line spacing: 4 cells, doubled until there are at most ~12 lines on the longer side.
+    Real spacing = 4 * g.h;
+    while (range / spacing > 12) spacing *= 2;
+    constexpr Rgb white{247, 247, 247}, blue_mid{67, 147, 195}, blue_dark{5, 48, 97};
+    constexpr Rgb red_mid{214, 96, 77}, red_dark{103, 0, 31}, black{0, 0, 0};
+    cv::Mat image(height, width, CV_8UC3);
+#pragma omp parallel for schedule(static)
+    for (int row = 0; row < height; ++row) {
+        auto* out = image.ptr<cv::Vec3b>(row);
+        const Real y = g.origin.y() + (height - row - 0.5) * pixel;  // row 0 is the top, y up
+        for (int col = 0; col < width; ++col) {
+            const Real x = g.origin.x() + (col + 0.5) * pixel;
+            const Sample s = sample_linear_extrapolated(phi, Vec<2>(x, y));
+            const bool in = s.value < 0;
+            // Each side on its own scale, so that thin strokes still show their depth.
+            const Real t = std::min(std::abs(s.value) / (in ? range_in : range_out), Real(1));
+            Rgb c = t < 0.5 ? mix(white, in ? blue_mid : red_mid, 2 * t) : mix(in ? blue_mid : red_mid, in ? blue_dark : red_dark, 2 * t - 1);
+            const Real grad = std::max(s.gradient.norm(), Real(0.5));
+            // Iso-lines: one pixel wide, darkened.
+            const Real nearest = std::round(s.value / spacing) * spacing;
+            if (nearest != 0) {
+                const Real d = std::abs(s.value - nearest) / (grad * pixel);
+                const Real w = std::clamp(1.0 - d, 0.0, 1.0) * 0.45;
+                c = mix(c, black, w);
+            }
+            // The zero contour: two pixels wide, black.
+            const Real d0 = std::abs(s.value) / (grad * pixel);
+            c = mix(c, black, std::clamp(1.5 - d0, 0.0, 1.0));
+            out[col] = cv::Vec3b(cv::saturate_cast<uchar>(c.b), cv::saturate_cast<uchar>(c.g), cv::saturate_cast<uchar>(c.r));
+        }
+    }
+    return image;
+}
+
+}  // namespace
+
+int run_sdf(const SdfOptions& options) { return run_sdf(options, std::cout); }
+
+int run_sdf(const SdfOptions& options, std::ostream& out) {
+    const std::string& input = options.input;
+    const std::string ext = lower_extension(input);
+    if (ext == ".obj" || ext == ".gltf" || ext == ".glb")
+        throw InputError("'" + input + "': mesh inputs come with the 3D targets issue; give a PNG/JPG/BMP");
+    if (options.res < 2) throw InputError("--res " + std::to_string(options.res) + ": expected at least 2 cells");
+    if (!options.out.empty() && lower_extension(options.out) != ".png")
+        throw InputError("--out '" + options.out + "': the SDF picture is a PNG; give a file name ending in .png");
+
+    sim2d::ImageSpec spec;
+    spec.path = input;
+    spec.threshold = options.threshold;
+    spec.invert = options.invert;
+    spec.place.fit = sim2d::Fit::Fill;
+    cv::Mat coverage;
+    try {
+        coverage = sim2d::image_coverage(spec);
+    } catch (const sim2d::TargetImageError& e) {
+        throw InputError(e.what());
+    }
+
+    // res cells along the longest side, the picture's aspect on the other (INTERFACE.md).
+    const int w = coverage.cols, hp = coverage.rows, longest = std::max(w, hp);
+    const Real h = Real(longest) / options.res;
+    const int other = std::max(1, int(std::lround(Real(options.res) * std::min(w, hp) / longest)));
+    const IVec<2> res = w >= hp ? IVec<2>(options.res, other) : IVec<2>(other, options.res);
+    constexpr Index max_cells = Index(1) << 24;  // ~100 bytes a cell on the way: ~1.7 GB
+    const Index cells = Index(res[0]) * res[1];
+    if (cells > max_cells)
+        throw ResourceError("--res " + std::to_string(options.res) + ": a " + std::to_string(res[0]) + " x " +
+                            std::to_string(res[1]) + " grid needs about " + std::to_string(cells * 100 / (1 << 20)) +
+                            " MB; the limit is " + std::to_string(max_cells * 100 / (1 << 20)) + " MB (res 4096 on a square)");
+    const GridShape<2> grid(res, h);  // units: pixels
+
+    CellField<2> phi;
+    try {
+        phi = sim2d::image_sdf(spec, grid);
+    } catch (const sim2d::TargetImageError& e) {
+        throw InputError(e.what());
+    }
+    const auto [lo_it, hi_it] = std::minmax_element(phi.data.begin(), phi.data.end());
+    const Real lo = *lo_it, hi = *hi_it;
+    const Real area = liquid_volume<2>(phi);  // px^2: the supersampled measure of {phi < 0}
+
+    if (!options.out.empty()) {
+        const fs::path parent = fs::path(options.out).parent_path();
+        if (!parent.empty()) make_dirs(parent.string());
+        const cv::Mat picture = sdf_picture(phi, lo, hi);
+        try {
+            write_atomically(options.out, [&](const std::string& tmp) { return cv::imwrite(tmp, picture); });
+        } catch (const std::runtime_error& e) {
+            throw ResourceError(e.what());
+        }
+    }
+
+    if (options.json) {
+        nlohmann::ordered_json j;
+        j["inside_area"] = area;
+        j["res"] = options.res;
+        j["h"] = h;
+        j["min"] = lo;
+        j["max"] = hi;
+        out << j.dump() << "\n";
+    } else {
+        char line[256];
+        std::snprintf(line, sizeof line, "inside area %.6g px^2, res %d (%d x %d cells), h %.6g px, SDF min %.6g px, max %.6g px",
+                      area, options.res, res[0], res[1], h, lo, hi);
+        out << line << "\n";
+    }
+    out.flush();
+    return 0;
+}
+
+}  // namespace aq::app
