@@ -7,6 +7,8 @@ add_library(aquaform_app STATIC
   output.cpp
   sdf_command.cpp
   compare_command.cpp
+  metrics_reader.cpp
+  demo_pictures.cpp
 )
 target_include_directories(aquaform_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(aquaform_app PUBLIC AQ_VERSION="${PROJECT_VERSION}")

@@ -2,10 +2,11 @@
 // of final metrics side by side (INTERFACE.md "Commands", SPEC §3 and §3.2).
 #include "compare_command.h"
 
-#include "atomic_file.h"
 #include "json_reader.h"
 #include "liquid_solver.h"
+#include "metrics_reader.h"
 #include "output.h"
+#include "picture_strip.h"
 #include "plot.h"
 #include "scene.h"
 #include "session.h"
@@ -103,40 +104,11 @@ std::string read_text(const std::string& path) {
     return ss.str();
 }
 
-double field_value(const std::string& s) {
-    if (s.empty()) return k_nan;  // metrics.csv writes NaN as an empty field
-    char* end = nullptr;
-    const double v = std::strtod(s.c_str(), &end);
-    return end == s.c_str() ? k_nan : v;
-}
-
-std::vector<std::string> split_csv_line(const std::string& line) {
-    std::vector<std::string> fields;
-    std::stringstream ss(line);
-    std::string f;
-    while (std::getline(ss, f, ',')) fields.push_back(f);
-    if (!line.empty() && line.back() == ',') fields.emplace_back();
-    return fields;
-}
-
 void read_metrics(MethodResult& r) {
-    std::stringstream in(read_text(r.dir + "/metrics.csv"));
-    std::string line;
-    if (!std::getline(in, line)) return;
-    const std::vector<std::string> header = split_csv_line(line);
-    auto column = [&](const std::string& name) {
-        const auto it = std::find(header.begin(), header.end(), name);
-        return it == header.end() ? -1 : int(it - header.begin());
-    };
-    const int c_t = column("t"), c_iou = column("iou_target"), c_ke = column("kinetic_energy");
-    auto at = [](const std::vector<std::string>& row, int c) { return c >= 0 && c < int(row.size()) ? field_value(row[size_t(c)]) : k_nan; };
-    while (std::getline(in, line)) {
-        if (line.empty()) continue;
-        const std::vector<std::string> row = split_csv_line(line);
-        r.t.push_back(at(row, c_t));
-        r.iou.push_back(at(row, c_iou));
-        r.kinetic.push_back(at(row, c_ke));
-    }
+    MetricsColumns m = read_metrics_csv(r.dir + "/metrics.csv");
+    r.t = std::move(m.t);
+    r.iou = std::move(m.iou_target);
+    r.kinetic = std::move(m.kinetic_energy);
 }
 
 double number_at(const Json& j, const char* key) {
@@ -307,7 +279,7 @@ std::string compare_md(const SceneConfig& scene, const std::vector<MethodResult>
 
 void write_png(const std::string& path, const cv::Mat& image) {
     try {
-        write_atomically(path, [&](const std::string& tmp) { return cv::imwrite(tmp, image); });
+        sim2d::write_png_atomic(path, image);
     } catch (const std::runtime_error& e) {
         throw ResourceError(e.what());  // as write_text_atomic: output that cannot be written
     }
@@ -344,28 +316,6 @@ cv::Mat final_picture(const MethodResult& r, int w, int h) {
     return img;
 }
 
-// A white strip above each picture carries its label, so the text never hides the liquid.
-cv::Mat labelled(const cv::Mat& picture, const std::string& text, bool failed) {
-    const int w = picture.cols;
-    const int font = cv::FONT_HERSHEY_SIMPLEX;
-    double scale = std::max(0.45, w / 560.0);
-    int thickness = std::max(1, int(std::lround(2 * scale)));
-    int baseline = 0;
-    cv::Size size = cv::getTextSize(text, font, scale, thickness, &baseline);
-    if (size.width > w - 12) {  // long statuses on small frames: shrink to fit
-        scale *= double(w - 12) / size.width;
-        thickness = std::max(1, int(std::lround(2 * scale)));
-        size = cv::getTextSize(text, font, scale, thickness, &baseline);
-    }
-    const int strip_h = size.height + baseline + 16;
-    cv::Mat out(picture.rows + strip_h, w, CV_8UC3, cv::Scalar(255, 255, 255));
-    picture.copyTo(out(cv::Rect(0, strip_h, w, picture.rows)));
-    const cv::Scalar colour = failed ? cv::Scalar(30, 30, 190) : cv::Scalar(40, 40, 40);
-    cv::putText(out, text, cv::Point((w - size.width) / 2, 8 + size.height), font, scale, colour, thickness,
-                cv::LINE_AA);
-    return out;
-}
-
 void write_compare_png(const std::string& path, const SceneConfig& scene, const std::vector<MethodResult>& results) {
     const int ppc = pixels_per_cell(scene.res[0]);
     const int w = scene.res[0] * ppc, h = scene.res[1] * ppc;  // the frames' size (write_frame_png)
@@ -374,17 +324,10 @@ void write_compare_png(const std::string& path, const SceneConfig& scene, const 
         std::string text = r.method;
         if (r.diverged || r.interrupted) text += ": " + r.status();
         else if (std::isfinite(r.iou_final)) text += "  IoU " + fixed(r.iou_final, 3);
-        if (!parts.empty()) parts.emplace_back(1, k_gutter_px, CV_8UC3, cv::Scalar(255, 255, 255));
-        parts.push_back(labelled(final_picture(r, w, h), text, r.diverged || r.interrupted));
+        parts.push_back(sim2d::labelled(final_picture(r, w, h), text, r.diverged || r.interrupted));
     }
-    // Strips differ in height when a label was shrunk; pad every part to the tallest at the top.
-    int rows = 0;
-    for (const cv::Mat& p : parts) rows = std::max(rows, p.rows);
-    for (cv::Mat& p : parts)
-        if (p.rows < rows) cv::copyMakeBorder(p, p, rows - p.rows, 0, 0, 0, cv::BORDER_CONSTANT, cv::Scalar(255, 255, 255));
-    cv::Mat row;
-    cv::hconcat(parts, row);
-    write_png(path, row);
+    // Strips differ in height when a label was shrunk: side_by_side pads them at the top.
+    write_png(path, sim2d::side_by_side(parts, k_gutter_px));
 }
 
 // Returns false when no run has a finite IoU to draw (every one failed before its first step).

@@ -1,5 +1,6 @@
 // The `aquaform` executable: the subcommands of INTERFACE.md "Commands" (CLI11 lives in this file only).
 #include "compare_command.h"
+#include "demo_pictures.h"
 #include "demo_scene.h"
 #include "sdf_command.h"
 #include "liquid_solver.h"
@@ -146,8 +147,14 @@ int main(int argc, char** argv) {
                 load_scene_text(three ? k_demo_scene_3d : k_demo_scene_2d, three ? k_demo_name_3d : k_demo_name_2d);
             const RunOptions options = run_options(scene, demo_out, false);
             const int code = run_scene(scene, options);
-            if (code == 0) std::printf("aquaform demo: frames in %s/frames\n", options.out_dir.c_str());
-            return code;
+            if (code != 0) return code;
+            std::printf("aquaform demo: frames in %s/frames\n", options.out_dir.c_str());
+            if (!three) {
+                write_demo_pictures(options.out_dir);
+                std::printf("aquaform demo: strip in %s/strip.png, IoU curve in %s/iou.png\n", options.out_dir.c_str(),
+                            options.out_dir.c_str());
+            }
+            return 0;
         }
         return no_gui();  // no subcommand, or `gui`
     } catch (const InputError& e) {

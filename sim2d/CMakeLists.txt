@@ -1,6 +1,8 @@
 # 2D front end: images, PNG frames and plots (OpenCV). The dimension is fixed here.
 add_library(aquaform_sim2d STATIC
+  coverage_contour.cpp
   frame_image.cpp
+  picture_strip.cpp
   plot.cpp
   target_image.cpp
 )

@@ -6,6 +6,7 @@
 // measured on the grid, in metres, from the sub-cell 0.5 contour of that cell coverage
 // (sdf_from_coverage). Pixel distances are never scaled, so an anisotropic `fill` stays exact.
 #pragma once
+#include "coverage_contour.h"  // sdf_from_coverage
 #include "grid.h"
 
 #include <opencv2/core.hpp>
@@ -59,13 +60,7 @@ CellField<2> coverage_on_grid(const cv::Mat& coverage, const GridShape<2>& grid,
 // The size of the picture's pixels on the grid, in cells per axis (> 1: the picture is coarser
 // than the grid and every pixel spans several cells of equal coverage).
 Vec<2> pixel_cells_on_grid(const cv::Mat& coverage, const GridShape<2>& grid, const Placement& place);
-// Signed distance in metres, negative inside, from the 0.5 iso-contour of a coverage field:
-// the exact Euclidean distance to a sub-cell polyline reconstructed from the coverage (height
-// functions, PLIC lines, restored corners; see the .cpp and docs/targets_2d.md). pixel_cells:
-// pixel_cells_on_grid when the coverage comes from a picture coarser than the grid, so that its
-// blocks of equal coverage are not read as detail. Without any cell on each side of 0.5 there
-// is no contour: every cell gets +-(domain diagonal).
-CellField<2> sdf_from_coverage(const CellField<2>& coverage, const Vec<2>& pixel_cells = Vec<2>::Ones());
+// sdf_from_coverage, the coverage -> signed distance step, is declared in coverage_contour.h.
 
 // image_coverage + coverage_on_grid + sdf_from_coverage; TargetImageError (naming the file)
 // also when the shape covers no cell, or every cell, of this grid.

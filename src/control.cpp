@@ -75,22 +75,11 @@ void apply_control_force(FaceField<D>& u, const CellField<D>& phi, const CellFie
     }
 }
 
-template <int D> void damp_velocity(FaceField<D>& u, const CellField<D>& phi, Real rate, Real dt, bool liquid_only) {
+template <int D> void damp_velocity(FaceField<D>& u, Real rate, Real dt) {
     if (!(rate > 0)) return;
-    const GridShape<D>& g = phi.shape;
     const Real factor = std::exp(-rate * dt);
-    for (int a = 0; a < D; ++a) {
-        for_each_face(g, a, [&](const IVec<D>& hi, Index f) {
-            if (liquid_only) {
-                IVec<D> lo = hi;
-                lo[a] = std::max(lo[a] - 1, 0);
-                IVec<D> h2 = hi;
-                h2[a] = std::min(h2[a], g.res[a] - 1);
-                if (phi(lo) >= 0 && phi(h2) >= 0) return;
-            }
-            u.u[a][size_t(f)] *= factor;
-        });
-    }
+    for (int a = 0; a < D; ++a)
+        for (Real& v : u.u[a]) v *= factor;
 }
 
 Real auto_damping(Real k, Real rho, Real size) { return k > 0 && size > 0 ? std::sqrt(k / (rho * size)) : 0; }
@@ -126,7 +115,7 @@ template void apply_control_force<2>(FaceField<2>&, const CellField<2>&, const C
                                      Real, const std::vector<char>*);
 template void apply_control_force<3>(FaceField<3>&, const CellField<3>&, const CellField<3>&, const ControlParams&, Real,
                                      Real, const std::vector<char>*);
-template void damp_velocity<2>(FaceField<2>&, const CellField<2>&, Real, Real, bool);
-template void damp_velocity<3>(FaceField<3>&, const CellField<3>&, Real, Real, bool);
+template void damp_velocity<2>(FaceField<2>&, Real, Real);
+template void damp_velocity<3>(FaceField<3>&, Real, Real);
 
 }  // namespace aq

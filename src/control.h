@@ -37,13 +37,14 @@ void apply_control_force(FaceField<D>& u, const CellField<D>& phi, const CellFie
                          const ControlParams& c, Real t, Real dt, const std::vector<char>* controlled);
 
 // SPEC §3's damping: the linear law is a potential, and without dissipation the liquid would
-// slosh around the target for ever. u *= exp(-rate dt) on every face of the liquid (liquid_only)
-// or of the whole fluid (two-phase). SPEC §3 damps only the band |phi| < 3h; we damp uniformly,
+// slosh around the target for ever. u *= exp(-rate dt) on every face: the whole fluid in the
+// two-phase model; in the free-surface model the air's faces are extrapolated afresh after the
+// projection, so this is the liquid's damping. SPEC §3 damps only the band |phi| < 3h; we damp uniformly,
 // because a band damping factor alpha(x) makes vorticity, curl(alpha u) = alpha curl u +
 // grad alpha x u, at the band's inner edge, which no surface pressure can remove: a star at 256^2
 // with band damping of 9.5 or 30 1/s still sloshed after 4 s (kinetic energy 5e-3 of its peak),
 // with uniform damping of 3.7 1/s it was at 1e-5 (docs/design.md).
-template <int D> void damp_velocity(FaceField<D>& u, const CellField<D>& phi, Real rate, Real dt, bool liquid_only);
+template <int D> void damp_velocity(FaceField<D>& u, Real rate, Real dt);
 
 // SPEC §3's default damping, sqrt(k / (rho L)): about the frequency of the lowest surface mode of
 // a target of size L (its largest extent) under the control's effective gravity k / rho.

@@ -134,7 +134,7 @@ template <int D> StepMetrics LiquidSolver<D>::step(Real dt) {
     m.ms_advect = ms_since(t0);
 
     t0 = Clock::now();
-    if (params_.level_set.reinit_every > 0 && m.step % params_.level_set.reinit_every == 0) reinitialize();  // step 3
+    if (reinit_due(dt)) reinitialize();          // step 3
     const int reseed = params_.particles.reseed_every;  // now and then the band is reseeded (§3.4)
     if (params_.particles.enabled && reseed > 0 && m.step % reseed == 0) particles_.reseed(phi_);
     m.ms_reinit = ms_since(t0);
@@ -174,6 +174,26 @@ template <int D> StepMetrics LiquidSolver<D>::step(Real dt) {
     measure(m);                                   // step 7
     m.ms_total = ms_since(t_start);
     return m;
+}
+
+// level_set.reinit_every counts steps of the CFL size, in which the interface moves up to cfl
+// cells. A stiff control shortens the step far below that (1.3 ms instead of 13 at 128² under
+// gravity), and redistancing every 4 such steps pumped volume into the concave corners of a star
+// (+6.8 % in 3 s, docs/control.md); with the control on, a step counts as its share of the CFL
+// step. Without it every step counts as one, as before.
+template <int D> bool LiquidSolver<D>::reinit_due(Real dt) {
+    const int every = params_.level_set.reinit_every;
+    if (every <= 0) return false;
+    Real share = 1;
+    if (control_active()) {
+        const Real speed = max_face_speed(u_) + std::sqrt(5 * grid_.h * params_.fluid.gravity.norm());
+        const Real dt_cfl = speed > 0 ? params_.cfl * grid_.h / speed : std::numeric_limits<Real>::infinity();
+        share = std::min(Real(1), dt / dt_cfl);
+    }
+    reinit_progress_ += share;
+    if (reinit_progress_ < every - 1e-9) return false;
+    reinit_progress_ = 0;
+    return true;
 }
 
 template <int D> void LiquidSolver<D>::advect(Real dt) {
@@ -242,7 +262,7 @@ template <int D> void LiquidSolver<D>::apply_viscosity(Real dt, StepMetrics& m) 
 
 template <int D> void LiquidSolver<D>::apply_control_forces(Real dt, const std::vector<char>* controlled) {
     apply_control_force(u_, phi_, *control_target_, params_.control, t_, dt, controlled);
-    damp_velocity(u_, phi_, damping_rate(), dt, params_.fluid.model == FluidModel::FreeSurface);
+    damp_velocity(u_, damping_rate(), dt);
     enforce_walls();
 }
 

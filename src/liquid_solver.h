@@ -57,6 +57,7 @@ public:
 
 private:
     void advect(Real dt);
+    bool reinit_due(Real dt);
     void reinitialize();
     bool use_air_particles() const;
     void apply_gravity(Real dt);
@@ -85,6 +86,7 @@ private:
     PcgSolver<D> pcg_;
     Real t_ = 0;
     Index n_steps_ = 0;
+    Real reinit_progress_ = 0;         // steps since the last redistancing, in CFL steps
     Real volume0_ = 0;
 };
 

@@ -22,6 +22,7 @@ add_executable(aquaform_tests
   test_rising_bubble.cpp
   test_target_image.cpp
   test_compare.cpp
+  test_demo_pictures.cpp
   test_control.cpp
   test_targets_2d.cpp
 )

@@ -262,6 +262,9 @@ TEST_CASE("scene: image, sketch and text items, and bubble mode's rules") {
     const SceneConfig s = load_scene(std::string(AQ_SOURCE_DIR) + "/scenes/star_2d.json");
     CHECK(s.d2.target[0].picture->image.path == std::filesystem::path(star).lexically_normal().string());
 
+    const SceneConfig k = parse_text(R"({"source": {"sketch": ")" + star + R"(", "invert": true}})");
+    CHECK(k.d2.source[0].picture->kind == PictureItem::Kind::Sketch);  // a sketch is an image of strokes
+    CHECK(k.d2.source[0].picture->image.invert);
     CHECK(contains(error_of(R"({"source": {"image": "no_such.png"}})"), "'source.image'"));
     CHECK(contains(error_of(R"({"source": {"image": "no_such.png"}})"), "not found"));
     CHECK(contains(error_of(R"({"source": {"image": ")" + star + R"(", "threshold": 300}})"), "0..255"));

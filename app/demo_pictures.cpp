@@ -1,0 +1,191 @@
+// strip.png and iou.png of `aquaform demo` (demo_pictures.h).
+#include "demo_pictures.h"
+
+#include "metrics_reader.h"
+#include "picture_strip.h"
+#include "plot.h"
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+namespace aq::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double k_nan = std::numeric_limits<double>::quiet_NaN();
+constexpr int k_strip_frame_px = 256;   // width of each frame in strip.png
+constexpr int k_strip_gap_px = 8;       // white between them
+constexpr double k_iou_goal = 0.92;     // issue #4's acceptance goal for the demo
+const double k_strip_times[] = {0.3, 1.0, 2.5};  // s; between the first and the last frame
+
+struct Frame {
+    int n = 0;  // frames/NNNN.png
+    std::string path;
+    double t = k_nan;
+};
+
+// frames/NNNN.png, by number; hidden temporaries (".0001.tmp.png") do not match.
+std::vector<Frame> list_frames(const std::string& dir) {
+    const std::string folder = dir + "/frames";
+    std::error_code ec;
+    if (!fs::is_directory(folder, ec))
+        throw std::runtime_error("demo pictures: no frames folder '" + folder + "'");
+    std::vector<Frame> frames;
+    for (const fs::directory_entry& e : fs::directory_iterator(folder, ec)) {
+        const std::string name = e.path().filename().string();
+        if (name.size() != 8 || name.substr(4) != ".png" ||
+            !std::all_of(name.begin(), name.begin() + 4, [](unsigned char c) { return std::isdigit(c); }))
+            continue;
+        frames.push_back(Frame{std::stoi(name.substr(0, 4)), e.path().string(), k_nan});
+    }
+    if (ec) throw std::runtime_error("demo pictures: cannot list '" + folder + "': " + ec.message());
+    if (frames.empty()) throw std::runtime_error("demo pictures: no frames (NNNN.png) in '" + folder + "'");
+    std::sort(frames.begin(), frames.end(), [](const Frame& a, const Frame& b) { return a.n < b.n; });
+    return frames;
+}
+
+// Output frame n is written when frame n * every of the run lands, at t = n * every / fps
+// (scene.json has both). Without a readable scene.json the frames are taken to cover the metrics
+// evenly, the last one at the last row's time.
+void set_frame_times(std::vector<Frame>& frames, const std::string& dir, const MetricsColumns& metrics) {
+    double seconds_per_frame = k_nan;
+    std::ifstream in(dir + "/scene.json", std::ios::binary);
+    if (in) {
+        std::stringstream ss;
+        ss << in.rdbuf();
+        const nlohmann::json j = nlohmann::json::parse(ss.str(), nullptr, false);
+        if (!j.is_discarded() && j.is_object()) {
+            const auto time = j.find("time");
+            const auto output = j.find("output");
+            double fps = k_nan, every = 1;
+            if (time != j.end() && time->is_object() && time->contains("fps") && (*time)["fps"].is_number())
+                fps = (*time)["fps"].get<double>();
+            if (output != j.end() && output->is_object() && output->contains("every") && (*output)["every"].is_number())
+                every = (*output)["every"].get<double>();
+            if (fps > 0 && every >= 1) seconds_per_frame = every / fps;
+        }
+    }
+    if (!std::isfinite(seconds_per_frame)) {
+        double t_last = k_nan;
+        for (double t : metrics.t)
+            if (std::isfinite(t)) t_last = t;
+        seconds_per_frame = std::isfinite(t_last) && t_last > 0 ? t_last / frames.back().n : 0.0;
+    }
+    for (Frame& f : frames) f.t = f.n * seconds_per_frame;
+}
+
+std::string time_text(double t) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.*f", std::abs(t) < 0.095 ? 2 : 1, t);
+    return buf;
+}
+
+// The first frame, the ones nearest k_strip_times, the last; each at most once, in time order.
+std::vector<size_t> strip_frames(const std::vector<Frame>& frames) {
+    std::vector<size_t> picked = {0};
+    for (double target : k_strip_times) {
+        size_t best = 0;
+        for (size_t k = 1; k < frames.size(); ++k)
+            if (std::abs(frames[k].t - target) < std::abs(frames[best].t - target)) best = k;
+        picked.push_back(best);
+    }
+    picked.push_back(frames.size() - 1);
+    std::sort(picked.begin(), picked.end());
+    picked.erase(std::unique(picked.begin(), picked.end()), picked.end());
+    return picked;
+}
+
+void write_strip(const std::string& path, const std::vector<Frame>& frames, const MetricsColumns& metrics) {
+    std::vector<cv::Mat> parts;
+    for (size_t k : strip_frames(frames)) {
+        const Frame& f = frames[k];
+        cv::Mat img = cv::imread(f.path, cv::IMREAD_COLOR);
+        if (img.empty()) throw std::runtime_error("demo pictures: cannot read the frame '" + f.path + "'");
+        const int h = std::max(1, int(std::lround(double(img.rows) * k_strip_frame_px / img.cols)));
+        cv::resize(img, img, cv::Size(k_strip_frame_px, h), 0, 0,
+                   img.cols > k_strip_frame_px ? cv::INTER_AREA : cv::INTER_LINEAR);
+        std::string text = "t = " + time_text(f.t) + " s";
+        const int row = nearest_row(metrics.t, f.t);
+        if (row >= 0 && std::isfinite(metrics.iou_target[size_t(row)])) {
+            char iou[32];
+            std::snprintf(iou, sizeof iou, "   IoU %.2f", metrics.iou_target[size_t(row)]);
+            text += iou;
+        }
+        parts.push_back(sim2d::labelled(img, text));
+    }
+    sim2d::write_png_atomic(path, sim2d::side_by_side(parts, k_strip_gap_px));
+}
+
+void write_iou(const std::string& path, const std::string& metrics_path, const std::vector<Frame>& frames,
+               const MetricsColumns& metrics) {
+    double t_end = frames.back().t;
+    bool any = false;
+    for (size_t k = 0; k < metrics.t.size(); ++k) {
+        if (!std::isfinite(metrics.t[k])) continue;
+        t_end = std::isfinite(t_end) ? std::max(t_end, metrics.t[k]) : metrics.t[k];
+        any = any || std::isfinite(metrics.iou_target[k]);
+    }
+    if (!any) throw std::runtime_error("demo pictures: '" + metrics_path + "' has no iou_target value to plot");
+    if (!(t_end > 0)) t_end = 1;
+
+    sim2d::PlotSeries iou;
+    iou.label = "IoU";
+    iou.x = metrics.t;
+    iou.y = metrics.iou_target;
+    iou.color = sim2d::plot_color(0);
+    // The goal as dashes: NaN between the pairs of points breaks the line.
+    sim2d::PlotSeries goal;
+    goal.label = "issue #4 goal 0.92";
+    goal.color = sim2d::plot_color(3);
+    constexpr int dashes = 40;
+    const double d = t_end / (2 * dashes - 1);
+    for (int k = 0; k < dashes; ++k) {
+        goal.x.insert(goal.x.end(), {2 * k * d, (2 * k + 1) * d, k_nan});
+        goal.y.insert(goal.y.end(), {k_iou_goal, k_iou_goal, k_nan});
+    }
+
+    sim2d::PlotSpec spec;
+    spec.title = "2007 -> CASA: IoU with the target";
+    spec.x_label = "t [s]";
+    spec.y_label = "IoU";
+    spec.x_range = sim2d::PlotRange{0.0, t_end};
+    spec.y_range = sim2d::PlotRange{0.0, 1.0};
+    spec.legend = sim2d::LegendCorner::lower_right;  // the curve rises towards the upper right
+    try {
+        sim2d::write_line_plot(path, spec, {iou, goal});
+    } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(e.what());  // names path
+    }
+}
+
+}  // namespace
+
+void write_demo_pictures(const std::string& dir) {
+    const std::string metrics_path = dir + "/metrics.csv";
+    std::error_code ec;
+    if (!fs::is_regular_file(metrics_path, ec))
+        throw std::runtime_error("demo pictures: no metrics file '" + metrics_path + "'");
+    const MetricsColumns metrics = read_metrics_csv(metrics_path);
+    if (metrics.t.empty()) throw std::runtime_error("demo pictures: '" + metrics_path + "' has no rows");
+    std::vector<Frame> frames = list_frames(dir);
+    set_frame_times(frames, dir, metrics);
+    write_strip(dir + "/strip.png", frames, metrics);
+    write_iou(dir + "/iou.png", metrics_path, frames, metrics);
+}
+
+}  // namespace aq::app
