@@ -2,6 +2,8 @@
 // (INTERFACE.md "Commands"; the pipeline is SPEC §4's, in sim2d/target_image.h).
 #include "sdf_command.h"
 
+#include "frame_image.h"
+
 #include "atomic_file.h"
 #include "level_set.h"
 #include "output.h"
@@ -31,28 +33,6 @@ std::string lower_extension(const std::string& path) {
     return ext;
 }
 
-// Value and gradient of a cell field at x, bilinear between cell centres and continued linearly
-// over the half cell along the walls (a clamp there would flatten the distance's slope).
-struct Sample {
-    Real value;
-    Vec<2> gradient;
-};
-Sample sample_linear_extrapolated(const CellField<2>& f, const Vec<2>& x) {
-    const GridShape<2>& g = f.shape;
-    int i0[2];
-    Real t[2];
-    for (int a = 0; a < 2; ++a) {
-        const Real s = (x[a] - g.origin[a]) / g.h - 0.5;
-        const int n = g.res[a];
-        i0[a] = n < 2 ? 0 : std::clamp(int(std::floor(s)), 0, n - 2);
-        t[a] = n < 2 ? 0 : s - i0[a];
-    }
-    const int i1 = std::min(i0[0] + 1, g.res[0] - 1), j1 = std::min(i0[1] + 1, g.res[1] - 1);
-    const Real f00 = f(IVec<2>(i0[0], i0[1])), f10 = f(IVec<2>(i1, i0[1]));
-    const Real f01 = f(IVec<2>(i0[0], j1)), f11 = f(IVec<2>(i1, j1));
-    const Real b0 = f00 + t[0] * (f10 - f00), b1 = f01 + t[0] * (f11 - f01);
-    return {b0 + t[1] * (b1 - b0), Vec<2>((1 - t[1]) * (f10 - f00) + t[1] * (f11 - f01), b1 - b0) / g.h};
-}
 
 struct Rgb {
     Real r, g, b;
@@ -80,7 +60,7 @@ cv::Mat sdf_picture(const CellField<2>& phi, Real lo, Real hi) {
         const Real y = g.origin.y() + (height - row - 0.5) * pixel;  // row 0 is the top, y up
         for (int col = 0; col < width; ++col) {
             const Real x = g.origin.x() + (col + 0.5) * pixel;
-            const Sample s = sample_linear_extrapolated(phi, Vec<2>(x, y));
+            const sim2d::FieldSample s = sim2d::sample_extrapolated(phi, Vec<2>(x, y));
             const bool in = s.value < 0;
             // Each side on its own scale, so that thin strokes still show their depth.
             const Real t = std::min(std::abs(s.value) / (in ? range_in : range_out), Real(1));

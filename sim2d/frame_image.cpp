@@ -16,17 +16,7 @@
 
 namespace aq::sim2d {
 
-namespace {
-
-// Value and gradient of phi at x, bilinear between cell centres. Beyond the outermost centres
-// (the half cell along the walls) the nearest cells are extrapolated linearly rather than
-// clamped, so that a signed distance keeps its slope there and the anti-aliasing stays even.
-struct Sample {
-    Real value;
-    Vec<2> gradient;
-};
-
-Sample sample(const CellField<2>& f, const Vec<2>& x) {
+FieldSample sample_extrapolated(const CellField<2>& f, const Vec<2>& x) {
     const GridShape<2>& g = f.shape;
     int i0[2];
     Real t[2];
@@ -40,15 +30,17 @@ Sample sample(const CellField<2>& f, const Vec<2>& x) {
     const Real f00 = f(IVec<2>(i0[0], i0[1])), f10 = f(IVec<2>(i1x, i0[1]));
     const Real f01 = f(IVec<2>(i0[0], i1y)), f11 = f(IVec<2>(i1x, i1y));
     const Real fy0 = f00 + t[0] * (f10 - f00), fy1 = f01 + t[0] * (f11 - f01);
-    Sample r;
+    FieldSample r;
     r.value = fy0 + t[1] * (fy1 - fy0);
     r.gradient = Vec<2>((1 - t[1]) * (f10 - f00) + t[1] * (f11 - f01), fy1 - fy0) / g.h;
     return r;
 }
 
+namespace {
+
 // Signed distance to the zero level in pixels. Dividing by |grad phi| keeps the edge one pixel
 // soft also where phi is not a distance; the floor limits the error where the gradient vanishes.
-Real distance_px(const Sample& s, Real pixel) { return s.value / (std::max(s.gradient.norm(), 0.5) * pixel); }
+Real distance_px(const FieldSample& s, Real pixel) { return s.value / (std::max(s.gradient.norm(), 0.5) * pixel); }
 
 // Fraction of a pixel's width (a box filter centred at d) that lies in the band [lo, hi].
 Real band_coverage(Real d, Real lo, Real hi) { return std::clamp(std::min(d + 0.5, hi) - std::max(d - 0.5, lo), 0.0, 1.0); }
@@ -89,13 +81,13 @@ void write_frame_png(const std::string& path, const CellField<2>& phi, const Cel
         const Real y = g.origin.y() + (height - row - 0.5) * pixel;  // row 0 is the top
         for (int col = 0; col < width; ++col) {
             const Vec<2> x(g.origin.x() + (col + 0.5) * pixel, y);
-            const Real d = distance_px(sample(phi, x), pixel);
+            const Real d = distance_px(sample_extrapolated(phi, x), pixel);
             const Real liquid = band_coverage(d, -1e30, 0);
             const Real rim = band_coverage(d, -rim_px, 0);
             // The rim band lies inside the liquid, so its coverage is part of the liquid's.
             Rgb c = blend(air_colour, 1 - liquid, water_colour, liquid - rim, rim_colour, rim);
             if (target) {
-                const Real dt = distance_px(sample(*target, x), pixel);
+                const Real dt = distance_px(sample_extrapolated(*target, x), pixel);
                 c = mix(c, target_colour, band_coverage(dt, -0.5 * target_px, 0.5 * target_px));
             }
             out[col] = cv::Vec3b(cv::saturate_cast<uchar>(c.b), cv::saturate_cast<uchar>(c.g), cv::saturate_cast<uchar>(c.r));

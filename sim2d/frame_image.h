@@ -6,6 +6,15 @@
 
 namespace aq::sim2d {
 
+// Value and gradient of a cell field at x, bilinear between cell centres. Beyond the outermost
+// centres (the half cell along the walls) the nearest cells are extrapolated linearly rather
+// than clamped, so that a signed distance keeps its slope there.
+struct FieldSample {
+    Real value;
+    Vec<2> gradient;
+};
+FieldSample sample_extrapolated(const CellField<2>& f, const Vec<2>& x);
+
 // RGB frame of the domain, pixels_per_cell (>= 1) pixels per cell along each axis: liquid
 // (phi < 0) water-blue with a darker anti-aliased rim, air light, and, when target is given, the
 // zero level of the target SDF as a thin contrasting line. Width nx * ppc, height ny * ppc, row
