@@ -73,10 +73,11 @@ template <int D> bool LiquidSolver<D>::control_active() const {
 
 template <int D> Real LiquidSolver<D>::damping_rate() const {
     const ControlParams& c = params_.control;
+    if (!control_active()) return 0;  // nothing is damped, so nothing may shorten the step
     if (c.damping) return *c.damping;
     // SPEC §3's default for the jump, and for the potential field (a potential too, which would
     // slosh for ever just the same); the feedback force has its own damping k_v.
-    if (!control_active() || c.method == ControlMethod::Feedback) return 0;
+    if (c.method == ControlMethod::Feedback) return 0;
     return auto_damping(c.k_out, params_.fluid.rho_liquid, target_size_);
 }
 
@@ -145,18 +146,22 @@ template <int D> StepMetrics LiquidSolver<D>::step(Real dt) {
         apply_viscosity(dt, m);
         enforce_walls();
         t0 = Clock::now();
-        // Bubble mode controls the enclosed air only (SPEC §3), found afresh every step; the
-        // liquid around each pocket gets the same J, so the mask is grown by the J band.
-        std::vector<char> controlled;
-        const bool bubbles = control_active() && params_.control.phase == ControlPhase::Air;
-        if (bubbles) controlled = dilate(grid_, pockets(), 2);
-        const std::vector<char>* mask = bubbles ? &controlled : nullptr;
+        // Bubble mode controls the enclosed air only (SPEC §3), found afresh every step. The force
+        // baselines act on the pockets' faces; J on the crossings within the J band of a pocket,
+        // so that mask is grown by two cells but never onto the air above the liquid.
+        std::vector<char> air, band;
+        const bool bubbles = control_active() && bubble_mode();
+        if (bubbles) {
+            air = pockets();
+            band = dilate(grid_, air, 2);
+            for (size_t i = 0; i < band.size(); ++i) band[i] = band[i] && (air[i] || phi_.data[i] < 0);
+        }
         const bool jump = control_active() && params_.control.method == ControlMethod::Jump;
-        if (control_active()) apply_control_forces(dt, mask);  // the baselines and the damping
+        if (control_active()) apply_control_forces(dt, bubbles ? &air : nullptr);  // the baselines and the damping
         CellField<D> J;
         if (jump) {
             J = CellField<D>(grid_, 0);
-            control_jump(J, mask);
+            control_jump(J, bubbles ? &band : nullptr);
         }
         m.ms_control = ms_since(t0);
         if (params_.fluid.sigma > 0) surface_tension_jump(J);  // adds sigma kappa

@@ -41,17 +41,26 @@ template <int D> CellField<D> scale_to_volume(const CellField<D>& phi, Real volu
     const Real v0 = liquid_volume(phi);
     if (!(v0 > 0) || !(volume > 0)) throw std::invalid_argument("scale_to_volume: empty shape or target volume");
     const Vec<D> c = inside_centroid(phi);
+    // The shape is cut by the domain (beyond it is air): max(phi, box distance), the distance of
+    // an intersection. Sampling alone clamps to the border cells, which kept a source that touches
+    // a wall stuck to it when it shrank (a pool never got below half its height).
+    const Vec<D> box_lo = g.origin, box_hi = g.origin + g.size();
+    auto box_sdf = [&](const Vec<D>& p) {
+        const Vec<D> excess = (box_lo - p).cwiseMax(p - box_hi);  // > 0 on the axes where p is out
+        if ((excess.array() > 0).any()) return excess.cwiseMax(Real(0)).norm();
+        return excess.maxCoeff();  // inside: minus the distance to the nearest side
+    };
     auto scaled = [&](Real s) {
         CellField<D> out(g);
         for_each_cell(g, [&](const IVec<D>& cell, Index i) {
-            const Vec<D> x = g.cell_center(cell);
-            out[i] = s * sample(phi, Vec<D>(c + (x - c) / s));
+            const Vec<D> p = c + (g.cell_center(cell) - c) / s;
+            out[i] = s * std::max(sample(phi, p), box_sdf(p));
         });
         return out;
     };
     Real s = std::pow(volume / v0, Real(1) / D);
     CellField<D> out = scaled(s);
-    for (int it = 0; it < 3; ++it) {  // the grid's measure is not exactly s^D V: correct
+    for (int it = 0; it < 10; ++it) {  // the grid's measure is not exactly s^D V: correct
         const Real v = liquid_volume(out);
         if (std::abs(v - volume) <= 1e-4 * volume) break;
         s *= std::pow(volume / v, Real(1) / D);

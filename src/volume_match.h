@@ -8,7 +8,7 @@ namespace aq {
 template <int D> Vec<D> inside_centroid(const CellField<D>& phi);
 
 // "source": phi scaled about its centroid by s, phi_s(x) = s phi(c + (x - c) / s), with s chosen
-// so that the measured volume of {phi_s < 0} is `volume` (three secant-like corrections of
+// so that the measured volume of {phi_s < 0} is `volume` (up to ten corrections of
 // s = (volume / V)^(1/D)). Returns the scaled field; *factor receives s.
 template <int D> CellField<D> scale_to_volume(const CellField<D>& phi, Real volume, Real* factor = nullptr);
 

@@ -172,6 +172,17 @@ TEST_CASE_TEMPLATE("volume matching: a source scaled about its centroid, a targe
     CHECK(liquid_volume(big) == doctest::Approx(2 * v0).epsilon(2e-4));
     CHECK(s == doctest::Approx(std::pow(2.0, 1.0 / D)).epsilon(0.01));
     CHECK((inside_centroid(big) - c).norm() < 0.01 * g.h);
+    // A source against the walls shrinks away from them: beyond the domain is air, not the wall's liquid.
+    Shape<D> pool;
+    pool.kind = Shape<D>::Kind::Pool;
+    pool.height = 0.5;
+    const CellField<D> water = shapes_sdf_field<D>(g, {pool});
+    // (Within 2 %: measured 0.5 % in 2D, 1.5 % in 3D. The measured volume of a shape cut square
+    // by the walls jumps as s moves its corners across cells, so the corrections stop short; it
+    // was a factor 2.2 off before the cut.)
+    const Real shrunk = liquid_volume(scale_to_volume(water, 0.25));
+    MESSAGE("D=" << D << ": a pool shrunk to half its volume: " << shrunk << " m^D for 0.25");
+    CHECK(shrunk == doctest::Approx(0.25).epsilon(0.02));
     // The level of a sphere's distance that holds twice its volume is r (2^(1/D) - 1).
     const Real level = level_for_volume(drop, 2 * v0);
     CHECK(level == doctest::Approx(0.15 * (std::pow(2.0, 1.0 / D) - 1)).epsilon(0.01));
