@@ -91,9 +91,10 @@ PictureItem parse_picture(const std::string& origin, const std::string& base_dir
     p.image.path = fs::absolute(full, ec).lexically_normal().string();
     if (const Json* t = r.find("threshold")) {
         if (!(t->is_string() && *t == "otsu")) {
-            r.require(t->is_number(), "threshold", "expected \"otsu\" or a grey level in 0..255");
+            const std::string accepted = "expected \"otsu\" or a grey level in 0..255 for image '" + p.image.path + "'";
+            r.require(t->is_number(), "threshold", accepted);
             const double v = t->get<double>();
-            r.require(v >= 0 && v <= 255, "threshold", "expected \"otsu\" or a grey level in 0..255");
+            r.require(v >= 0 && v <= 255, "threshold", accepted);
             p.image.threshold = v;
         }
     }

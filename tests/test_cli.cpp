@@ -183,6 +183,7 @@ TEST_CASE("cli: pictures that are not usable exit 2 naming the file and the prob
     const std::string star = std::string(AQ_SOURCE_DIR) + "/scenes/images/star.png";
     err = expect_bad(R"({"source": {"pool": {"height": 0.3}}, "target": {"image": ")" + star + R"(", "threshold": 256}})", 2);
     CHECK(contains(err, "'target.threshold'"));
+    CHECK(contains(err, "star.png"));
     // A threshold above every pixel leaves an all-black mask: named, with what to do.
     err = expect_bad(R"({"source": {"pool": {"height": 0.3}}, "target": {"image": ")" + star + R"(", "threshold": 255}})", 2);
     CHECK(contains(err, "star.png"));
