@@ -2,6 +2,7 @@
 add_library(aquaform_app STATIC
   json_reader.cpp
   scene.cpp
+  scene_pictures.cpp
   scene_fields.cpp
   session.cpp
   output.cpp

@@ -584,8 +584,7 @@ CellField<2> sdf_from_coverage(const CellField<2>& coverage, const Vec<2>& pixel
     // The normals only choose each height's axis and orient the PLIC fallback lines: Youngs'
     // are good enough (a second pass with the distance field's gradient changes nothing
     // measurable, docs/targets_2d.md).
-    // The heights' cost grows as the cube of the cells a pixel spans (an 8 px picture at 1024
-    // cells took 133 s); past 4 cells a pixel the hint is capped, which the 4x test still covers.
+    // The heights cost the cube of the cells a pixel spans: capped at 4 (docs/targets_2d.md).
     const Vec<2> hint = pixel_cells.cwiseMin(Vec<2>::Constant(4));
     const IVec<2> stride(std::max(1, int(std::lround(hint.x()))), std::max(1, int(std::lround(hint.y()))));
     const Contour contour(coverage, youngs_normals(coverage, stride), hint);

@@ -21,6 +21,7 @@ add_executable(aquaform_tests
   test_surface_tension.cpp
   test_rising_bubble.cpp
   test_target_image.cpp
+  test_target_image_io.cpp
   test_compare.cpp
   test_demo_pictures.cpp
   test_control.cpp
