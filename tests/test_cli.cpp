@@ -3,6 +3,8 @@
 #include "scene.h"
 #include "simplex_mesh.h"
 
+#include "test_helpers.h"
+
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
 
@@ -26,18 +28,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct TempDir {
-    fs::path path;
-    TempDir() {
-        char name[] = "/tmp/aq_cli_XXXXXX";
-        path = mkdtemp(name);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path, ec);
-    }
-    std::string operator/(const std::string& name) const { return (path / name).string(); }
-};
+using aq::test::TempDir;
 
 struct Result {
     int code = -1;

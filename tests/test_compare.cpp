@@ -2,6 +2,8 @@
 #include "compare_command.h"
 #include "scene.h"
 
+#include "test_helpers.h"
+
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -23,20 +25,7 @@ using aq::app::CompareOptions;
 using aq::app::InputError;
 using aq::app::run_compare;
 
-struct TempDir {
-    fs::path path;
-    TempDir() {
-        char name[] = "/tmp/aq_compare_XXXXXX";
-        path = mkdtemp(name);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path, ec);
-    }
-    TempDir(const TempDir&) = delete;
-    TempDir& operator=(const TempDir&) = delete;
-    std::string operator/(const std::string& name) const { return (path / name).string(); }
-};
+using aq::test::TempDir;
 
 std::string read_text(const std::string& path) {
     std::ifstream in(path);

@@ -3,6 +3,8 @@
 #include "demo_pictures.h"
 #include "metrics_reader.h"
 
+#include "test_helpers.h"
+
 #include <doctest/doctest.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -21,20 +23,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct TempDir {
-    fs::path path;
-    TempDir() {
-        char name[] = "/tmp/aq_demo_pictures_XXXXXX";
-        path = mkdtemp(name);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path, ec);
-    }
-    TempDir(const TempDir&) = delete;
-    TempDir& operator=(const TempDir&) = delete;
-    std::string operator/(const std::string& name) const { return (path / name).string(); }
-};
+using aq::test::TempDir;
 
 constexpr int k_frames = 30;       // frames/0001.png .. 0030.png, 0.1 s apart (3 s)
 constexpr int k_steps_per_frame = 3;

@@ -3,6 +3,11 @@
 #include "grid.h"
 
 #include <doctest/doctest.h>
+
+#include <stdlib.h>
+
+#include <filesystem>
+#include <string>
 #include <type_traits>
 
 namespace aq::test {
@@ -18,5 +23,21 @@ template <int D> Vec<D> off_center(Real x = 0.52, Real y = 0.47, Real z = 0.51) 
     if constexpr (D == 3) c[2] = z;
     return c;
 }
+
+// A fresh folder under /tmp for one test, removed with everything in it at the end.
+struct TempDir {
+    std::filesystem::path path;
+    explicit TempDir(const std::string& prefix = "aq_test") {
+        std::string name = "/tmp/" + prefix + "_XXXXXX";
+        path = mkdtemp(name.data());
+    }
+    ~TempDir() {
+        std::error_code ec;
+        std::filesystem::remove_all(path, ec);
+    }
+    TempDir(const TempDir&) = delete;
+    TempDir& operator=(const TempDir&) = delete;
+    std::string operator/(const std::string& name) const { return (path / name).string(); }
+};
 
 }  // namespace aq::test
