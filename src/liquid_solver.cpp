@@ -140,6 +140,7 @@ template <int D> StepMetrics LiquidSolver<D>::step(Real dt) {
     if (params_.particles.enabled && reseed > 0 && m.step % reseed == 0) particles_.reseed(phi_);
     m.ms_reinit = ms_since(t0);
 
+    std::vector<char> air;  // bubble mode's pockets: phi does not change again this step
     if (params_.fluid.model != FluidModel::Kinematic) {
         apply_gravity(dt);                        // step 4
         enforce_walls();
@@ -149,7 +150,7 @@ template <int D> StepMetrics LiquidSolver<D>::step(Real dt) {
         // Bubble mode controls the enclosed air only (SPEC §3), found afresh every step. The force
         // baselines act on the pockets' faces; J on the crossings within the J band of a pocket,
         // so that mask is grown by two cells but never onto the air above the liquid.
-        std::vector<char> air, band;
+        std::vector<char> band;
         const bool bubbles = control_active() && bubble_mode();
         if (bubbles) {
             air = pockets();
@@ -176,7 +177,7 @@ template <int D> StepMetrics LiquidSolver<D>::step(Real dt) {
     t_ += dt;
     n_steps_ = m.step;
     m.t = t_;
-    measure(m);                                   // step 7
+    measure(m, air.empty() ? nullptr : &air);   // step 7
     m.ms_total = ms_since(t_start);
     return m;
 }
@@ -339,7 +340,7 @@ template <int D> void LiquidSolver<D>::prescribe_kinematic_velocity(Real t) {
     fill_kinematic(params_.fluid.velocity, t, params_.fluid.period, u_);
 }
 
-template <int D> void LiquidSolver<D>::measure(StepMetrics& m) const {
+template <int D> void LiquidSolver<D>::measure(StepMetrics& m, const std::vector<char>* air) const {
     const Overlap ov = overlap<D>(phi_, target_ && !bubble_mode() ? &*target_ : nullptr);
     m.volume = ov.a;
     m.volume_error_pct = volume0_ > 0 ? 100 * (ov.a - volume0_) / volume0_ : 0;
@@ -373,7 +374,7 @@ template <int D> void LiquidSolver<D>::measure(StepMetrics& m) const {
     const CellField<D>* shape = &phi_;
     CellField<D> bubbles;
     if (bubble_mode()) {
-        bubbles = pocket_field(phi_, pockets());
+        bubbles = pocket_field(phi_, air ? *air : pockets());
         shape = &bubbles;
     }
     m.iou_target = bubble_mode() ? overlap<D>(*shape, &*target_).iou() : ov.iou();

@@ -71,7 +71,8 @@ private:
     void extrapolate_velocity();
     void enforce_walls();
     void prescribe_kinematic_velocity(Real t);
-    void measure(StepMetrics& m) const;
+    // air: the step's pockets when it found them already (bubble mode), else nullptr.
+    void measure(StepMetrics& m, const std::vector<char>* air) const;
 
     GridShape<D> grid_;
     SolverParams<D> params_;
