@@ -18,4 +18,4 @@ target_link_libraries(aquaform_app PUBLIC aquaform_core aquaform_sim2d aquaform_
 
 # CLI11 stays in main.cpp alone: its header is slow to compile (STACK.md).
 add_executable(aquaform main.cpp)
-target_link_libraries(aquaform PRIVATE aquaform_app CLI11::CLI11 aq_warnings)
+target_link_libraries(aquaform PRIVATE aquaform_app aquaform_gui CLI11::CLI11 aq_warnings)

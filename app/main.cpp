@@ -8,6 +8,9 @@
 #include "session.h"
 
 #include <CLI/CLI.hpp>
+#ifdef AQ_HAVE_GUI
+#include "gui_app.h"
+#endif
 
 #include <unistd.h>
 
@@ -31,11 +34,13 @@ int fail(const std::string& what, int code) {
     return code;
 }
 
+#ifndef AQ_HAVE_GUI
 int no_gui() {
-    return fail("the GUI is not built yet (issue #5); run `aquaform demo` for the headless demo, or see "
-                "`aquaform --help`",
+    return fail("this aquaform was built without the GUI (-DAQ_BUILD_GUI=OFF); run `aquaform demo` for the headless "
+                "demo, or see `aquaform --help`",
                 2);
 }
+#endif
 
 void set_threads(int threads) {
     if (threads <= 0) return;
@@ -110,9 +115,14 @@ int main(int argc, char** argv) {
     demo->add_option("--out", demo_out, "Output folder (default: out/<demo name>)");
     demo->add_option("--dim", demo_dim, "2 or 3")->check(CLI::IsMember({2, 3}));
 
-    CLI::App* gui = app.add_subcommand("gui", "The GUI (not built yet: issue #5)");
-    std::string gui_scene;
-    gui->add_option("SCENE", gui_scene, "Scene file to open");
+    CLI::App* gui = app.add_subcommand("gui", "The GUI: a 1280x800 window with the sketch canvas, panels and live plots");
+    std::string gui_scene, screenshot;
+    int gui_frames = 10, gui_threads = 1;
+    gui->add_option("SCENE", gui_scene, "2D scene file to open (default: the demo, casa_2d)");
+    gui->add_option("--screenshot", screenshot, "Run --frames frames, save the window as this PNG and exit");
+    gui->add_option("--frames", gui_frames, "Simulation frames before the screenshot")->check(CLI::PositiveNumber);
+    gui->add_option("--threads", gui_threads, "OpenMP threads of the simulation (default 1: the window needs a core)")
+        ->check(CLI::Range(1, 4096));
 
     try {
         app.parse(argc, argv);
@@ -156,7 +166,16 @@ int main(int argc, char** argv) {
             }
             return 0;
         }
+#ifdef AQ_HAVE_GUI
+        aq::gui::GuiOptions options;  // no subcommand, or `gui`
+        options.scene_path = gui_scene;
+        options.screenshot = screenshot;
+        options.frames = gui_frames;
+        options.threads = gui_threads;
+        return aq::gui::run_gui(options);
+#else
         return no_gui();  // no subcommand, or `gui`
+#endif
     } catch (const InputError& e) {
         return fail(e.what(), InputError::exit_code);
     } catch (const ResourceError& e) {

@@ -134,6 +134,37 @@ template <int D> void Session<D>::write_final(const std::string& dir) const {
 template class Session<2>;
 template class Session<3>;
 
+// SPEC §3: under gravity the controlled surface sags by about rho g H / k over a target H tall;
+// k >= 2 rho g H / h holds it within half a cell. Says so when the scene's gain is below that.
+template <int D> std::string gravity_note(const Session<D>& session) {
+    const LiquidSolver<D>& solver = session.solver();
+    const ControlParams& c = solver.params().control;
+    const Real g = solver.params().fluid.gravity.norm();
+    if (!solver.control_active() || c.method != ControlMethod::Jump || !(g > 0) || !solver.target()) return "";
+    const CellField<D>& target = *solver.target();
+    int axis = 0;
+    solver.params().fluid.gravity.cwiseAbs().maxCoeff(&axis);
+    Real lo = std::numeric_limits<Real>::infinity(), hi = -lo;
+    for (Index i = 0; i < target.shape.n_cells(); ++i)
+        if (target[i] < 0) {
+            const Real y = target.shape.cell_center(target.shape.coord(i))[axis];
+            lo = std::min(lo, y);
+            hi = std::max(hi, y);
+        }
+    const Real H = hi - lo + target.shape.h, h = target.shape.h, rho = solver.params().fluid.rho_liquid;
+    const Real k = std::min(c.k_out, c.k_in), need = 2 * rho * g * H / h;
+    if (k >= need) return "";
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "under gravity the surface sags about rho g H / k = %.3g m (%.1f cells) over the target's %.2f m; "
+                  "k_out = k_in >= %.3g Pa/m holds it within half a cell (SPEC §3)",
+                  rho * g * H / k, rho * g * H / (k * h), H, need);
+    return buf;
+}
+
+template std::string gravity_note<2>(const Session<2>&);
+template std::string gravity_note<3>(const Session<3>&);
+
 namespace {
 
 volatile std::sig_atomic_t g_signal = 0;
@@ -198,34 +229,6 @@ private:
     bool shown_ = false;
     Clock::time_point last_{};
 };
-
-// SPEC §3: under gravity the controlled surface sags by about rho g H / k over a target H tall;
-// k >= 2 rho g H / h holds it within half a cell. Says so when the scene's gain is below that.
-template <int D> std::string gravity_note(const Session<D>& session) {
-    const LiquidSolver<D>& solver = session.solver();
-    const ControlParams& c = solver.params().control;
-    const Real g = solver.params().fluid.gravity.norm();
-    if (!solver.control_active() || c.method != ControlMethod::Jump || !(g > 0) || !solver.target()) return "";
-    const CellField<D>& target = *solver.target();
-    int axis = 0;
-    solver.params().fluid.gravity.cwiseAbs().maxCoeff(&axis);
-    Real lo = std::numeric_limits<Real>::infinity(), hi = -lo;
-    for (Index i = 0; i < target.shape.n_cells(); ++i)
-        if (target[i] < 0) {
-            const Real y = target.shape.cell_center(target.shape.coord(i))[axis];
-            lo = std::min(lo, y);
-            hi = std::max(hi, y);
-        }
-    const Real H = hi - lo + target.shape.h, h = target.shape.h, rho = solver.params().fluid.rho_liquid;
-    const Real k = std::min(c.k_out, c.k_in), need = 2 * rho * g * H / h;
-    if (k >= need) return "";
-    char buf[320];
-    std::snprintf(buf, sizeof buf,
-                  "under gravity the surface sags about rho g H / k = %.3g m (%.1f cells) over the target's %.2f m; "
-                  "k_out = k_in >= %.3g Pa/m holds it within half a cell (SPEC §3)",
-                  rho * g * H / k, rho * g * H / (k * h), H, need);
-    return buf;
-}
 
 template <int D> int run_dim(const SceneConfig& scene, const RunOptions& options) {
     const auto t_start = Clock::now();

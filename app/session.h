@@ -56,6 +56,10 @@ private:
     double volume_ratio_ = 0;
 };
 
+// SPEC §3 under gravity: when the jump gain is below 2 rho g H / h, one line saying how far the
+// surface sags and which k holds the target within half a cell; "" otherwise.
+template <int D> std::string gravity_note(const Session<D>& session);
+
 struct RunOptions {
     std::string out_dir;     // created with its parents
     bool progress = false;   // the \r progress line (stdout is a terminal and not --quiet)

@@ -1,2 +1,33 @@
-# The GLFW + Dear ImGui front end arrives with issue #5; until then this target is empty.
-add_library(aquaform_gui INTERFACE)
+# The GLFW + Dear ImGui front end (issue #5): a library the `aquaform` executable links.
+if(NOT AQ_BUILD_GUI)
+  add_library(aquaform_gui INTERFACE)  # the executable then says the GUI was not built
+  return()
+endif()
+
+find_package(glfw3 REQUIRED)
+find_package(OpenGL REQUIRED)
+find_package(PkgConfig REQUIRED)
+# Debian's libimgui.a already holds the GLFW and OpenGL3 backends (STACK.md); their headers are in
+# /usr/include/imgui/backends.
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+
+add_library(aquaform_gui STATIC
+  gui_app.cpp
+  gui_state.cpp
+  sim_worker.cpp
+  view_image.cpp
+  viewport.cpp
+  widgets.cpp
+  panels.cpp
+  panel_scene.cpp
+  panel_control.cpp
+  panel_sketch.cpp
+  panel_output.cpp
+)
+target_include_directories(aquaform_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(aquaform_gui SYSTEM PRIVATE ${IMGUI_INCLUDEDIR} ${IMGUI_INCLUDEDIR}/backends)
+target_compile_definitions(aquaform_gui PUBLIC AQ_HAVE_GUI=1)
+target_link_libraries(aquaform_gui PUBLIC aquaform_app aquaform_sim2d
+                      PRIVATE PkgConfig::IMGUI glfw OpenGL::GL aq_warnings)
+find_package(Threads REQUIRED)
+target_link_libraries(aquaform_gui PUBLIC Threads::Threads)

@@ -4,6 +4,7 @@ add_library(aquaform_sim2d STATIC
   frame_image.cpp
   picture_strip.cpp
   plot.cpp
+  sketch_canvas.cpp
   target_image.cpp
 )
 target_include_directories(aquaform_sim2d PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -68,8 +68,12 @@ void write_png_atomically(const std::string& path, const cv::Mat& image) {
 
 void write_frame_png(const std::string& path, const CellField<2>& phi, const CellField<2>* target,
                      int pixels_per_cell) {
+    write_png_atomically(path, render_frame(phi, target, pixels_per_cell));
+}
+
+cv::Mat render_frame(const CellField<2>& phi, const CellField<2>* target, int pixels_per_cell) {
     if (pixels_per_cell < 1)
-        throw std::invalid_argument("write_frame_png: pixels_per_cell must be >= 1, got " + std::to_string(pixels_per_cell));
+        throw std::invalid_argument("render_frame: pixels_per_cell must be >= 1, got " + std::to_string(pixels_per_cell));
     const GridShape<2>& g = phi.shape;
     const int width = g.res[0] * pixels_per_cell, height = g.res[1] * pixels_per_cell;
     const Real pixel = g.h / pixels_per_cell;
@@ -93,7 +97,7 @@ void write_frame_png(const std::string& path, const CellField<2>& phi, const Cel
             out[col] = cv::Vec3b(cv::saturate_cast<uchar>(c.b), cv::saturate_cast<uchar>(c.g), cv::saturate_cast<uchar>(c.r));
         }
     }
-    write_png_atomically(path, image);
+    return image;
 }
 
 void write_mask_png(const std::string& path, const CellField<2>& phi) {

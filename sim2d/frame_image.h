@@ -2,6 +2,8 @@
 #pragma once
 #include "grid.h"
 
+#include <opencv2/core.hpp>
+
 #include <string>
 
 namespace aq::sim2d {
@@ -22,6 +24,9 @@ FieldSample sample_extrapolated(const CellField<2>& f, const Vec<2>& x);
 // live on its own grid over the same domain.
 void write_frame_png(const std::string& path, const CellField<2>& phi, const CellField<2>* target,
                      int pixels_per_cell);
+// The same picture in memory (8-bit BGR), for the GUI's viewport and window export: the window
+// shows what a headless run writes.
+cv::Mat render_frame(const CellField<2>& phi, const CellField<2>* target, int pixels_per_cell);
 
 // 8-bit liquid mask at grid resolution: width nx, height ny, 255 where phi < 0, 0 elsewhere,
 // row 0 = top of the domain.

@@ -154,8 +154,7 @@ template <int D> StepMetrics LiquidSolver<D>::step(Real dt) {
         const bool bubbles = control_active() && bubble_mode();
         if (bubbles) {
             air = pockets();
-            band = dilate(grid_, air, 2);
-            for (size_t i = 0; i < band.size(); ++i) band[i] = band[i] && (air[i] || phi_.data[i] < 0);
+            band = jump_band(air);
         }
         const bool jump = control_active() && params_.control.method == ControlMethod::Jump;
         if (control_active()) apply_control_forces(dt, bubbles ? &air : nullptr);  // the baselines and the damping
@@ -274,6 +273,26 @@ template <int D> void LiquidSolver<D>::apply_control_forces(Real dt, const std::
 
 template <int D> void LiquidSolver<D>::control_jump(CellField<D>& J, const std::vector<char>* controlled) const {
     add_control_jump(phi_, *control_target_, params_.control, t_, controlled, J);
+}
+
+template <int D> std::vector<char> LiquidSolver<D>::jump_band(const std::vector<char>& air) const {
+    std::vector<char> band = dilate(grid_, air, 2);
+    for (size_t i = 0; i < band.size(); ++i) band[i] = band[i] && (air[i] || phi_.data[i] < 0);
+    return band;
+}
+
+template <int D> CellField<D> LiquidSolver<D>::interface_jump() const {
+    CellField<D> J(grid_, 0);
+    if (control_active() && params_.control.method == ControlMethod::Jump) {
+        if (bubble_mode()) {
+            const std::vector<char> band = jump_band(pockets());
+            control_jump(J, &band);
+        } else {
+            control_jump(J, nullptr);
+        }
+    }
+    if (params_.fluid.sigma > 0 && params_.fluid.model != FluidModel::Kinematic) surface_tension_jump(J);
+    return J;
 }
 
 template <int D> void LiquidSolver<D>::surface_tension_jump(CellField<D>& J) const {

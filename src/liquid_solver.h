@@ -51,6 +51,11 @@ public:
     const CellField<D>& pressure() const { return p_; }
     const ParticleLevelSet<D>& particles() const { return particles_; }
     const CellField<D>* target() const { return target_ ? &*target_ : nullptr; }
+    const CellField<D>* control_target() const { return control_target_ ? &*control_target_ : nullptr; }
+    // The pressure jump J (SPEC §2, §3) the projection applies across the current interface: the
+    // control's (jump method) plus sigma kappa, at the cells next to the interface, 0 elsewhere.
+    // For viewers: it is what the next step would use before advection moves phi.
+    CellField<D> interface_jump() const;
     Real time() const { return t_; }
     Index steps() const { return n_steps_; }
     Real initial_volume() const { return volume0_; }
@@ -65,6 +70,9 @@ private:
     void apply_control_forces(Real dt, const std::vector<char>* controlled);
     void surface_tension_jump(CellField<D>& J) const;
     void control_jump(CellField<D>& J, const std::vector<char>* controlled) const;
+    // Bubble mode: the cells whose J applies, the pockets grown by the J band but never onto the
+    // air above the liquid.
+    std::vector<char> jump_band(const std::vector<char>& air) const;
     Real air_density() const;
     bool high_order_reinit() const;
     void project(Real dt, const CellField<D>* J, StepMetrics& m);

@@ -26,6 +26,7 @@ add_executable(aquaform_tests
   test_demo_pictures.cpp
   test_control.cpp
   test_targets_2d.cpp
+  test_sketch_canvas.cpp
 )
 target_link_libraries(aquaform_tests PRIVATE aquaform_app doctest::doctest aq_warnings)
 target_compile_definitions(aquaform_tests PRIVATE

@@ -1,0 +1,371 @@
+// The window and its main loop: GLFW + OpenGL 3.3 core + Dear ImGui; the simulation runs on the
+// SimWorker's thread so the window stays responsive (issue #5).
+#include "gui_app.h"
+
+#include "demo_scene.h"
+#include "panels.h"
+#include "picture_strip.h"
+#include "viewport.h"
+#include "widgets.h"
+
+#define GL_GLEXT_PROTOTYPES
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+#include <opencv2/imgproc.hpp>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <thread>
+
+namespace aq::gui {
+
+namespace {
+
+constexpr int k_width = 1280, k_height = 800;  // INTERFACE.md
+constexpr float k_side = 430;                  // side bar width, pixels
+constexpr double k_frame_budget = 1.0 / 60;    // s: the window's frame cap, leaving the CPU to the simulation
+
+std::string g_glfw_error;
+void on_glfw_error(int, const char* text) { g_glfw_error = text ? text : "unknown"; }
+
+double now_s() {
+    using namespace std::chrono;
+    return duration<double>(steady_clock::now().time_since_epoch()).count();
+}
+
+// The whole framebuffer as 8-bit BGR, row 0 = top (GL's row 0 is the bottom).
+cv::Mat read_window(GLFWwindow* window) {
+    int w = 0, h = 0;
+    glfwGetFramebufferSize(window, &w, &h);
+    cv::Mat rgba(h, w, CV_8UC4);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadBuffer(GL_BACK);
+    glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data);
+    cv::Mat flipped, bgr;
+    cv::flip(rgba, flipped, 0);
+    cv::cvtColor(flipped, bgr, cv::COLOR_RGBA2BGR);
+    return bgr;
+}
+
+// Key presses, edge-triggered, ignored while a text field has the keyboard.
+struct Keys {
+    bool space = false, s = false, r = false;
+    bool pressed(GLFWwindow* w, int key, bool& was) {
+        const bool down = glfwGetKey(w, key) == GLFW_PRESS;
+        const bool edge = down && !was;
+        was = down;
+        return edge && !ImGui::GetIO().WantTextInput;
+    }
+};
+
+// Frame rate while the simulation runs: the figure issue #5 asks for (>= 30 at 256^2).
+struct FrameStats {
+    int frames = 0;
+    double seconds = 0;
+    double worst_second = 1e9;         // fps of the slowest whole second
+    int second_frames = 0;
+    double second_start = 0;
+    void add(double t, double dt) {
+        ++frames;
+        seconds += dt;
+        if (second_start == 0) second_start = t;
+        ++second_frames;
+        if (t - second_start >= 1) {
+            worst_second = std::min(worst_second, second_frames / (t - second_start));
+            second_frames = 0;
+            second_start = t;
+        }
+    }
+};
+
+void toolbar(GuiState& s, SimWorker& worker, const WorkerStatus& st, double fps) {
+    if (ImGui::Button(st.playing ? "Pause" : "Play", ImVec2(60, 0))) worker.toggle_play();
+    tip("Run or pause the simulation (Space)");
+    ImGui::SameLine();
+    if (ImGui::Button("Step")) worker.step_frame();
+    tip("Advance one frame (S)");
+    ImGui::SameLine();
+    if (ImGui::Button("Reset")) s.reset_requested = true;
+    tip("Build the simulation again from the edited scene and the painted sketches (R)");
+    ImGui::SameLine();
+    if (ImGui::Button("Reload")) s.reload_requested = true;
+    tip("Read the scene file again (dropping the edits) and reset");
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(150);
+    if (ImGui::SliderFloat("speed", &s.speed, 0, 2, s.speed == 0 ? "max" : "%.2fx real time")) worker.set_speed(s.speed);
+    tip("Simulated seconds per wall-clock second (0: as fast as the machine goes)");
+    ImGui::SameLine();
+    ImGui::Text("frame %d/%d  t %.2f s  %.0f ms/step  %.0f fps", st.frame, st.n_frames, st.t, st.step_ms, fps);
+
+    ImGui::Checkbox("target", &s.view.target_outline);
+    tip("The target's outline (its zero level)");
+    ImGui::SameLine();
+    ImGui::Checkbox("J", &s.view.jump);
+    tip("The interface coloured by the pressure jump J the projection applies there (Pa): the first paper's control");
+    ImGui::SameLine();
+    ImGui::Checkbox("arrows", &s.view.velocity);
+    tip("Velocity arrows (longest: the 99th-percentile speed)");
+    ImGui::SameLine();
+    ImGui::Checkbox("particles", &s.view.particles);
+    tip("The particle level set's particles (dark: liquid side, light: air side)");
+    ImGui::SameLine();
+    static const char* const fields[] = {"no field", "pressure", "target SDF", "speed"};
+    int field = static_cast<int>(s.view.field);
+    ImGui::SetNextItemWidth(110);
+    if (ImGui::Combo("##field", &field, fields, 4)) s.view.field = static_cast<FieldOverlay>(field);
+    tip("Field shown under the liquid: pressure (Pa), the target's signed distance (m, a line every 4 cells), speed (m/s)");
+    ImGui::SameLine();
+    if (ImGui::Button("Fit")) s.view.zoom = 1, s.view.pan_x = s.view.pan_y = 0;
+    tip("Zoom and pan back to the whole domain (wheel zooms, right or middle drag pans)");
+    if (!s.message.empty()) {
+        const ImVec4 colour = s.message_is_error ? ImVec4(1, 0.4f, 0.35f, 1) : ImVec4(0.7f, 0.85f, 1, 1);
+        ImGui::TextColored(colour, "%s", s.message.c_str());
+    } else if (!st.error.empty()) {
+        ImGui::TextColored(ImVec4(1, 0.4f, 0.35f, 1), "%s", st.error.c_str());
+    } else {
+        ImGui::TextDisabled("Space play/pause, S step, R reset; paint in the Sketch tab");
+    }
+}
+
+// The painted target's SDF is computed off the window's thread (a 512^2 canvas on a 256^2 grid
+// takes tens of ms) at most every 0.1 s while painting, and handed to the worker when done.
+void update_painted_target(GuiState& s, SimWorker& worker, const Snapshot& snap) {
+    SketchState& k = s.sketch;
+    if (k.job.valid() && k.job.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+        const std::optional<CellField<2>> sdf = k.job.get();
+        if (sdf) worker.set_target(*sdf);
+        else s.say("the painted target covers no cell (or every cell) of the grid", true);
+    }
+    if (!k.target_painted || k.job.valid() || k.target.revision() == k.sent_revision || snap.serial == 0) return;
+    const double t = now_s();
+    if (k.stroke_active && t - k.last_sent < 0.1) return;
+    sim2d::SketchCanvas copy(k.target.width(), k.target.height());
+    copy.set_coverage(k.target.coverage().clone());
+    const GridShape<2> grid = snap.phi.shape;
+    k.job = std::async(std::launch::async, [copy = std::move(copy), grid]() { return copy.sdf(grid); });
+    k.sent_revision = k.target.revision();
+    k.last_sent = t;
+}
+
+app::SceneConfig initial_scene(const GuiOptions& o) {
+    app::SceneConfig scene = o.scene_path.empty() ? app::load_scene_text(app::k_demo_scene_2d, app::k_demo_name_2d)
+                                                  : app::load_scene(o.scene_path);
+    if (scene.dim != 2)
+        throw app::InputError((o.scene_path.empty() ? std::string("the scene") : o.scene_path) +
+                              ": the GUI shows 2D scenes so far (\"dim\": 2); run 3D scenes with `aquaform run`");
+    return scene;
+}
+
+}  // namespace
+
+int run_gui(const GuiOptions& o) {
+    app::SceneConfig scene = initial_scene(o);  // bad scenes fail before a window opens
+
+    glfwSetErrorCallback(on_glfw_error);
+    if (!glfwInit()) {
+        std::fprintf(stderr, "aquaform: error: the GUI needs a display (%s); run `aquaform demo` for the headless demo\n",
+                     g_glfw_error.c_str());
+        return 2;
+    }
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+    glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+    glfwWindowHint(GLFW_RESIZABLE, GLFW_FALSE);
+    GLFWwindow* window = glfwCreateWindow(k_width, k_height, "aquaform", nullptr, nullptr);
+    if (!window) {
+        std::fprintf(stderr, "aquaform: error: no OpenGL 3.3 window (%s); run `aquaform demo` for the headless demo\n",
+                     g_glfw_error.c_str());
+        glfwTerminate();
+        return 2;
+    }
+    glfwMakeContextCurrent(window);
+    glfwSwapInterval(o.screenshot.empty() ? 1 : 0);
+
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini left in the user's folder
+    ImGui::StyleColorsDark();
+    ImGui_ImplGlfw_InitForOpenGL(window, true);
+    ImGui_ImplOpenGL3_Init("#version 330 core");
+
+    int code = 0;
+    {
+        GuiState s;
+        s.scene = scene;
+        s.scene_path = o.scene_path.empty() ? "my_scene.json" : o.scene_path;
+        fit_canvases(s);
+        const std::string work_dir =
+            (std::filesystem::temp_directory_path() / ("aquaform-gui-" + std::to_string(getpid()))).string();
+        SimWorker worker(o.threads);
+        worker.load(s.scene);
+        const bool shooting = !o.screenshot.empty();
+        if (shooting) {
+            worker.stop_at(std::min(o.frames, s.scene.time.frames));
+            worker.play(true);
+        }
+        Snapshot snap;
+        ViewCache view;
+        Keys keys;
+        FrameStats stats;
+        double last = now_s(), fps = 0;
+        Index steps_at_start = -1;
+        double sim_start = 0;
+
+        while (!glfwWindowShouldClose(window)) {
+            const double t_frame = now_s();
+            glfwPollEvents();
+            const WorkerStatus st = worker.status();
+            worker.snapshot(snap);
+
+            // Requests of the panels and keys, then what changed live.
+            if (keys.pressed(window, GLFW_KEY_SPACE, keys.space)) worker.toggle_play();
+            if (keys.pressed(window, GLFW_KEY_S, keys.s)) worker.step_frame();
+            if (keys.pressed(window, GLFW_KEY_R, keys.r)) s.reset_requested = true;
+            if (s.reload_requested) {
+                s.reload_requested = false;
+                try {
+                    GuiOptions again = o;
+                    again.scene_path = s.scene_path == "my_scene.json" && o.scene_path.empty() ? "" : s.scene_path;
+                    s.scene = initial_scene(again);
+                                fit_canvases(s);
+                    s.reset_requested = true;
+                    s.say("reloaded " + (again.scene_path.empty() ? std::string("the demo scene") : again.scene_path));
+                } catch (const std::exception& e) {
+                    s.say(e.what(), true);
+                }
+            }
+            if (s.reset_requested) {
+                s.reset_requested = false;
+                try {
+                    worker.load(scene_with_sketches(s, work_dir, "sketch"));
+                    s.needs_reset = false;
+                    s.sketch.sent_revision = s.sketch.target.revision();
+                } catch (const std::exception& e) {
+                    s.say(e.what(), true);
+                }
+            }
+            if (s.live_dirty) {
+                worker.set_live(live_params(s.scene));
+                s.live_dirty = false;
+            }
+            update_painted_target(s, worker, snap);
+
+            ImGui_ImplOpenGL3_NewFrame();
+            ImGui_ImplGlfw_NewFrame();
+            ImGui::NewFrame();
+            const ImGuiWindowFlags fixed = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
+                                           ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoBringToFrontOnFocus;
+            ImGui::SetNextWindowPos(ImVec2(0, 0));
+            ImGui::SetNextWindowSize(ImVec2(k_side, k_height));
+            ImGui::Begin("aquaform", nullptr, fixed);
+            PanelContext ctx{s, worker, snap, st};
+            ImGui::BeginChild("tabs", ImVec2(0, 430));
+            if (ImGui::BeginTabBar("panels")) {
+                for (const Panel& p : panels())
+                    if (ImGui::BeginTabItem(p.title)) {
+                        p.draw(ctx);
+                        ImGui::EndTabItem();
+                    }
+                ImGui::EndTabBar();
+            }
+            ImGui::EndChild();
+            section("plots");
+            plots_panel(ctx);
+            ImGui::End();
+
+            ImGui::SetNextWindowPos(ImVec2(k_side, 0));
+            ImGui::SetNextWindowSize(ImVec2(k_width - k_side, k_height));
+            ImGui::Begin("view", nullptr, fixed | ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar);
+            toolbar(s, worker, st, fps);
+            draw_viewport(s, snap, view);
+            ImGui::End();
+
+            ImGui::Render();
+            int fw = 0, fh = 0;
+            glfwGetFramebufferSize(window, &fw, &fh);
+            glViewport(0, 0, fw, fh);
+            glClearColor(0.1f, 0.1f, 0.12f, 1);
+            glClear(GL_COLOR_BUFFER_BIT);
+            ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+
+            // Window export: the frame the worker waits on has been drawn now.
+            const int awaiting = worker.frame_awaiting_capture();
+            if (s.exports.running && s.exports.window && awaiting > 0 && snap.frame == awaiting) {
+                try {
+                    const std::string dir = s.exports.dir + "/window";
+                    std::filesystem::create_directories(dir);
+                    char name[32];
+                    std::snprintf(name, sizeof name, "/%04d.png", awaiting / std::max(1, s.exports.every));
+                    sim2d::write_png_atomic(dir + name, read_window(window));
+                    ++s.exports.window_written;
+                } catch (const std::exception& e) {
+                    s.say(std::string("window export stopped: ") + e.what(), true);
+                    s.exports.window = false;
+                    worker.hold_for_window(0);
+                }
+                worker.window_captured(awaiting);
+            }
+            // Screenshot mode: the frame asked for has landed and is drawn, or the run failed.
+            if (shooting && !st.loading && st.has_session) {
+                if (!st.error.empty() && !st.playing) {
+                    std::fprintf(stderr, "aquaform: error: %s\n", st.error.c_str());
+                    code = 1;
+                    break;
+                }
+                const int want = std::min(o.frames, st.n_frames);
+                if (snap.frame >= want && !st.playing) {
+                    try {
+                        sim2d::write_png_atomic(o.screenshot, read_window(window));
+                    } catch (const std::exception& e) {
+                        std::fprintf(stderr, "aquaform: error: %s\n", e.what());
+                        code = 3;
+                        break;
+                    }
+                    const double sim_s = now_s() - sim_start;
+                    std::printf("aquaform gui: %s after %d frames; %d window frames in %.1f s while simulating: %.1f fps "
+                                "(slowest second %.1f fps); %lld steps, %.1f ms a step of wall time\n",
+                                o.screenshot.c_str(), snap.frame, stats.frames, stats.seconds,
+                                stats.seconds > 0 ? stats.frames / stats.seconds : 0.0,
+                                stats.worst_second < 1e8 ? stats.worst_second : 0.0,
+                                static_cast<long long>(snap.steps - std::max<Index>(steps_at_start, 0)),
+                                snap.steps > steps_at_start ? 1000 * sim_s / double(snap.steps - steps_at_start) : 0.0);
+                    break;
+                }
+            }
+            glfwSwapBuffers(window);
+
+            const double t_end = now_s();
+            if (k_frame_budget > t_end - t_frame)
+                std::this_thread::sleep_for(std::chrono::duration<double>(k_frame_budget - (t_end - t_frame)));
+            const double t_now = now_s();
+            const double dt = t_now - last;
+            last = t_now;
+            fps = fps == 0 ? 1 / dt : 0.9 * fps + 0.1 / dt;
+            if (st.playing && st.has_session && !st.loading) {
+                if (steps_at_start < 0) {
+                    steps_at_start = snap.steps;
+                    sim_start = t_now;
+                }
+                stats.add(t_now, dt);
+            }
+        }
+        if (s.sketch.job.valid()) s.sketch.job.wait();
+        std::error_code ignored;
+        std::filesystem::remove_all(work_dir, ignored);
+    }
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext();
+    glfwDestroyWindow(window);
+    glfwTerminate();
+    return code;
+}
+
+}  // namespace aq::gui

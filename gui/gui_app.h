@@ -1,0 +1,19 @@
+// The GUI's entry point: `aquaform` with no arguments and `aquaform gui [SCENE]` (INTERFACE.md).
+#pragma once
+#include <string>
+
+namespace aq::gui {
+
+struct GuiOptions {
+    std::string scene_path;            // "" : the built-in demo scene (casa_2d)
+    std::string screenshot;            // "" : interactive; else run `frames` frames, save the window, exit
+    int frames = 10;                   // simulation frames before the screenshot
+    int threads = 1;                   // OpenMP threads of the simulation (the window needs the other core)
+};
+
+// Opens the 1280x800 window and runs until it is closed (or the screenshot is written). Returns the
+// exit code: 0; 1 when the simulation failed in screenshot mode; 2 without a display (one line
+// pointing to `aquaform demo`) or for a scene the GUI cannot show. Scene errors throw InputError.
+int run_gui(const GuiOptions& options);
+
+}  // namespace aq::gui

@@ -1,0 +1,85 @@
+// What the window keeps between frames: the scene being edited (the parameter structs the panels
+// bind to), view settings, the sketch canvases and export settings. Simulation state lives in
+// SimWorker's Session; this is only what the user is editing and looking at.
+#pragma once
+#include "scene.h"
+#include "sim_worker.h"
+#include "sketch_canvas.h"
+#include "view_image.h"
+
+#include <future>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace aq::gui {
+
+enum class Brush { Off, Target, Source };
+
+struct SketchState {
+    sim2d::SketchCanvas target{512, 512}, source{512, 512};
+    bool target_painted = false;       // the target canvas replaces the scene's target (live)
+    bool source_painted = false;       // the source canvas replaces the scene's source (at Reset)
+    Brush brush = Brush::Off;
+    bool eraser = false;
+    float radius_px = 10;              // canvas pixels
+    std::string image_path;            // Load image
+    std::string save_path = "sketch.png";
+    unsigned sent_revision = 0;        // the target canvas revision the worker has
+    double last_sent = 0;              // s, wall clock of the last SDF job
+    std::future<std::optional<CellField<2>>> job;  // the target SDF being computed
+    bool stroke_active = false;
+    Vec<2> last_point = Vec<2>::Zero(); // canvas pixels of the previous mouse sample
+};
+
+struct ExportState {
+    std::string dir = "out/gui";
+    int every = 1;
+    bool clean = true;                 // the PNGs `aquaform run` writes (Session::write_frame)
+    bool window = false;               // the whole window
+    bool running = false;
+    int window_written = 0;
+};
+
+// Rolling plots of the last steps' metrics (SPEC §9).
+struct PlotHistory {
+    std::vector<StepMetrics> steps;
+    size_t seen = 0;                   // how many of the worker's steps are in `steps`
+    unsigned session = 0;
+    int window = 400;                  // steps shown
+};
+
+struct GuiState {
+    app::SceneConfig scene;            // being edited; Reset builds the simulation from it
+    std::string scene_path;            // Open / Save / Reload
+    bool needs_reset = false;          // an edit that only a Reset applies (resolution, model, ...)
+    bool live_dirty = false;           // a live parameter changed: send live_params(scene) to the worker
+    ViewOptions view;
+    SketchState sketch;
+    ExportState exports;
+    PlotHistory plots;
+    float speed = 0;                   // simulated s per wall s; 0: as fast as it goes
+    std::string message;               // the status line (errors in red)
+    bool message_is_error = false;
+    bool reset_requested = false;      // panels ask; the main loop acts (R, the Reset button)
+    bool reload_requested = false;
+    bool quit_requested = false;
+
+    void say(const std::string& text, bool error = false) {
+        message = text;
+        message_is_error = error;
+    }
+};
+
+// The live part of a scene's parameters (what SimWorker::set_live takes).
+LiveParams live_params(const app::SceneConfig& scene);
+
+// The edited scene with the painted canvases as sketch items, saved as DIR/STEM_target.png and
+// DIR/STEM_source.png (DIR created), validated by the scene parser as a file would be: Reset
+// builds from it and Save writes it. InputError when a canvas is empty or a value is invalid.
+app::SceneConfig scene_with_sketches(const GuiState& s, const std::string& dir, const std::string& stem);
+
+// New empty canvases with the domain's aspect, about 512 pixels along the longer side.
+void fit_canvases(GuiState& s);
+
+}  // namespace aq::gui

@@ -1,0 +1,98 @@
+// The "Sketch" panel: paint the target (live: its SDF follows the strokes) and the source liquid
+// (used at Reset) with a brush or an eraser, load an image into a canvas, save a canvas as PNG.
+#include "panels.h"
+#include "widgets.h"
+
+#include <imgui.h>
+#include <imgui_stdlib.h>
+
+namespace aq::gui {
+
+namespace {
+
+sim2d::SketchCanvas& canvas_of(SketchState& k, Brush b) { return b == Brush::Source ? k.source : k.target; }
+
+void mark_painted(GuiState& s, Brush b) {
+    if (b == Brush::Target) s.sketch.target_painted = true;
+    if (b == Brush::Source) {
+        s.sketch.source_painted = true;
+        s.say("source painted: Reset (R) starts the liquid from it");
+    }
+}
+
+}  // namespace
+
+void sketch_panel(PanelContext& ctx) {
+    GuiState& s = ctx.state;
+    SketchState& k = s.sketch;
+    int brush = static_cast<int>(k.brush);
+    ImGui::TextUnformatted("Brush (left mouse button in the view):");
+    ImGui::RadioButton("off", &brush, 0);
+    tip("The mouse pans (right button) and zooms (wheel) only.");
+    ImGui::SameLine();
+    ImGui::RadioButton("target", &brush, 1);
+    tip("Paint the target: its signed distance updates while you paint, and the liquid follows it.");
+    ImGui::SameLine();
+    ImGui::RadioButton("source", &brush, 2);
+    tip("Paint the liquid to start from: applies at Reset (R).");
+    k.brush = static_cast<Brush>(brush);
+    ImGui::Checkbox("eraser", &k.eraser);
+    tip("Erase instead of painting (holding Shift while painting erases too).");
+    ImGui::SliderFloat("size", &k.radius_px, 1, 60, "%.0f px");
+    tip("Brush radius in canvas pixels (the canvas is about 512 pixels across the domain).");
+
+    section("canvases");
+    const auto row = [&](Brush b, const char* name, bool painted) {
+        ImGui::PushID(name);
+        sim2d::SketchCanvas& c = canvas_of(k, b);
+        ImGui::Text("%s: %s, %.0f px^2", name, painted ? "painted (replaces the scene's)" : "the scene's", c.inside_area());
+        if (ImGui::Button("Clear")) {
+            c.clear();
+            mark_painted(s, b);
+        }
+        tip("Empty this canvas (the painted shape then replaces the scene's once you paint again).");
+        ImGui::SameLine();
+        if (ImGui::Button("Use scene's")) {
+            if (b == Brush::Target) {
+                k.target_painted = false;
+                s.reset_requested = true;
+            } else {
+                k.source_painted = false;
+            }
+            c.clear();
+        }
+        tip("Forget the painting and go back to the scene file's shape (the target resets the simulation).");
+        ImGui::SameLine();
+        if (ImGui::Button("Load image")) {
+            try {
+                sim2d::ImageSpec spec;
+                spec.path = k.image_path;
+                c.load(spec);
+                mark_painted(s, b);
+                s.say("loaded " + k.image_path + " into the " + name);
+            } catch (const std::exception& e) {
+                s.say(e.what(), true);
+            }
+        }
+        tip("Read the image file below into this canvas (Otsu threshold, bright = inside, stretched to the domain).");
+        ImGui::SameLine();
+        if (ImGui::Button("Save PNG")) {
+            try {
+                c.save_png(k.save_path);
+                s.say("saved the " + std::string(name) + " to " + k.save_path);
+            } catch (const std::exception& e) {
+                s.say(e.what(), true);
+            }
+        }
+        tip("Write this canvas as an 8-bit PNG (white = inside): a scene can use it as {\"sketch\": FILE, \"fit\": \"fill\", \"margin\": 0}.");
+        ImGui::PopID();
+    };
+    row(Brush::Target, "target", k.target_painted);
+    row(Brush::Source, "source", k.source_painted);
+    ImGui::InputText("image to load", &k.image_path);
+    tip("PNG, JPG or BMP; bright pixels are inside.");
+    ImGui::InputText("save as", &k.save_path);
+    tip("Where Save PNG writes.");
+}
+
+}  // namespace aq::gui

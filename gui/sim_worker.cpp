@@ -1,0 +1,338 @@
+// SimWorker: the simulation thread behind the window (gui/sim_worker.h).
+#include "sim_worker.h"
+
+#include "level_set.h"
+#include "volume_match.h"
+
+#include <chrono>
+#include <filesystem>
+#include <stdexcept>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace aq::gui {
+
+namespace {
+
+double now_s() {
+    using namespace std::chrono;
+    return duration<double>(steady_clock::now().time_since_epoch()).count();
+}
+
+constexpr double k_publish_interval = 0.02;  // s: the window redraws at most about this often anyway
+
+}  // namespace
+
+SimWorker::SimWorker(int threads) : threads_(threads), thread_([this] { run(); }) {}
+
+SimWorker::~SimWorker() {
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        quit_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+}
+
+void SimWorker::load(const app::SceneConfig& scene) {
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        pending_load_ = scene;
+        status_.loading = true;
+        playing_ = false;  // a new simulation starts paused (play() after load() plays it)
+        step_request_ = false;
+    }
+    wake_.notify_all();
+}
+
+void SimWorker::play(bool on) {
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        playing_ = on;
+    }
+    wake_.notify_all();
+}
+
+void SimWorker::toggle_play() {
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        playing_ = !playing_;
+    }
+    wake_.notify_all();
+}
+
+void SimWorker::step_frame() {
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        playing_ = false;
+        step_request_ = true;
+    }
+    wake_.notify_all();
+}
+
+void SimWorker::set_speed(double realtime_factor) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    speed_ = realtime_factor;
+}
+
+void SimWorker::stop_at(int frame) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_at_ = frame;
+}
+
+void SimWorker::set_live(const LiveParams& p) {
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        pending_live_ = p;
+    }
+    wake_.notify_all();
+}
+
+void SimWorker::set_target(const CellField<2>& target) {
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        pending_target_ = target;
+    }
+    wake_.notify_all();
+}
+
+void SimWorker::export_clean(const std::string& dir, int every) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    export_dir_ = dir;
+    export_every_ = std::max(1, every);
+    status_.clean_export_dir = dir;
+    status_.clean_frames_written = 0;
+}
+
+void SimWorker::hold_for_window(int every) {
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        hold_every_ = std::max(0, every);
+        if (hold_every_ == 0) awaiting_capture_ = 0;
+    }
+    wake_.notify_all();
+}
+
+int SimWorker::frame_awaiting_capture() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return awaiting_capture_;
+}
+
+void SimWorker::window_captured(int frame) {
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (awaiting_capture_ == frame) awaiting_capture_ = 0;
+    }
+    wake_.notify_all();
+}
+
+bool SimWorker::snapshot(Snapshot& out) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (snapshot_.serial == 0 || snapshot_.serial == out.serial) return false;
+    out = snapshot_;
+    return true;
+}
+
+WorkerStatus SimWorker::status() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    WorkerStatus s = status_;
+    s.playing = playing_;
+    return s;
+}
+
+size_t SimWorker::metrics_since(size_t from, std::vector<StepMetrics>& out) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (size_t i = from; i < history_.size(); ++i) out.push_back(history_[i]);
+    return history_.size();
+}
+
+bool SimWorker::build(const app::SceneConfig& scene) {
+    try {
+        auto session = std::make_unique<app::Session<2>>(scene);
+        session_ = std::move(session);
+    } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        status_.error = e.what();
+        status_.loading = false;
+        return false;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    history_.clear();
+    status_.error.clear();
+    status_.loading = false;
+    status_.has_session = true;
+    ++status_.session;
+    awaiting_capture_ = 0;
+    status_.clean_frames_written = 0;
+    return true;
+}
+
+// Copies what the viewport draws; at most every k_publish_interval unless forced, because the
+// window cannot show more and the copy (with J and the cell velocities) is not free.
+void SimWorker::publish(bool force) {
+    const double t = now_s();
+    if (!force && t - last_publish_ < k_publish_interval) return;
+    last_publish_ = t;
+    const LiquidSolver<2>& s = session_->solver();
+    const GridShape<2>& g = s.grid();
+    Snapshot snap;
+    snap.scene_name = session_->scene().name;
+    snap.phi = s.phi();
+    snap.pressure = s.pressure();
+    snap.jump = s.interface_jump();
+    if (const CellField<2>* target = s.control_target()) snap.target = *target;
+    else if (const CellField<2>* metric_target = s.target()) snap.target = *metric_target;
+    snap.velocity.resize(g.n_cells());
+    const FaceField<2>& u = s.velocity();
+    for_each_cell(g, [&](const IVec<2>& c, Index i) {
+        Vec<2> v;
+        for (int a = 0; a < 2; ++a) {
+            IVec<2> up = c;
+            up[a] += 1;
+            v[a] = 0.5 * (u(a, c) + u(a, up));
+        }
+        snap.velocity[i] = v;
+    });
+    snap.particles = s.particles().positions();
+    snap.particle_signs.assign(s.particles().signs().begin(), s.particles().signs().end());
+    snap.frame = session_->frame();
+    snap.n_frames = session_->n_frames();
+    snap.t = session_->time();
+    snap.steps = s.steps();
+    snap.control_active = s.control_active();
+    snap.damping = s.damping_rate();
+    snap.volume_ratio = session_->volume_ratio();
+    snap.gravity_note = app::gravity_note(*session_);
+
+    std::lock_guard<std::mutex> lock(mutex_);
+    snap.session = status_.session;
+    snap.serial = snapshot_.serial + 1;
+    snapshot_ = std::move(snap);
+    status_.frame = snapshot_.frame;
+    status_.n_frames = snapshot_.n_frames;
+    status_.t = snapshot_.t;
+    status_.steps = snapshot_.steps;
+    status_.finished = session_->finished();
+}
+
+void SimWorker::run() {
+#ifdef _OPENMP
+    omp_set_num_threads(std::max(1, threads_));  // this thread's parallel regions only
+#endif
+    double play_wall = 0, play_sim = 0;
+    bool was_playing = false;
+    for (;;) {
+        std::optional<app::SceneConfig> load;
+        std::optional<LiveParams> live;
+        std::optional<CellField<2>> target;
+        bool step_now = false;
+        double speed = 0;
+        {
+            std::unique_lock<std::mutex> lock(mutex_);
+            // Sleep while there is nothing to do: no command, paused (or finished, or holding for
+            // the window's capture of the last frame).
+            wake_.wait_for(lock, std::chrono::milliseconds(100), [&] {
+                const bool can_step = session_ && !session_->finished() && awaiting_capture_ == 0;
+                return quit_ || pending_load_ || pending_live_ || pending_target_ ||
+                       (can_step && (playing_ || step_request_));
+            });
+            if (quit_) return;
+            load.swap(pending_load_);
+            live.swap(pending_live_);
+            target.swap(pending_target_);
+            const bool can_step = session_ && !session_->finished() && awaiting_capture_ == 0;
+            step_now = can_step && (playing_ || step_request_);
+            speed = speed_;
+            if (playing_ && !was_playing) {
+                play_wall = now_s();
+                play_sim = session_ ? session_->time() : 0;
+            }
+            was_playing = playing_;
+        }
+        if (load) {
+            if (build(*load)) publish(true);
+            continue;  // commands of the old session die with it
+        }
+        if (!session_) continue;
+        LiquidSolver<2>& solver = session_->solver();
+        if (live) {
+            // The model stays: a switch between free surface and two-phase needs a new Session.
+            const FluidModel model = solver.params().fluid.model;
+            solver.params().fluid = live->fluid;
+            solver.params().fluid.model = model;
+            const MatchVolume match = solver.params().control.match_volume;
+            solver.params().control = live->control;
+            solver.params().control.match_volume = match;  // applied once, at set-up
+        }
+        if (target) {
+            try {
+                const Real level = level_for_volume(*target, liquid_volume(solver.phi()));
+                CellField<2> levelled = *target;
+                for (Real& v : levelled.data) v -= level;
+                solver.set_target(*target);
+                solver.set_control_target(levelled);
+            } catch (const std::exception& e) {
+                std::lock_guard<std::mutex> lock(mutex_);
+                status_.error = std::string("the painted target: ") + e.what();
+            }
+            publish(true);
+        }
+        if (!step_now) continue;
+        if (speed > 0) {
+            // Ahead of real time x speed: wait instead of stepping (short sleeps keep commands snappy).
+            const double ahead = (session_->time() - play_sim) / speed - (now_s() - play_wall);
+            if (ahead > 0) {
+                std::this_thread::sleep_for(std::chrono::duration<double>(std::min(ahead, 0.02)));
+                continue;
+            }
+        }
+        const double t0 = now_s();
+        bool landed = false;
+        try {
+            landed = session_->step();
+        } catch (const std::exception& e) {
+            std::lock_guard<std::mutex> lock(mutex_);
+            status_.error = std::string("the simulation failed at ") + e.what() + " (Reset or Reload)";
+            playing_ = false;
+            step_request_ = false;
+            continue;
+        }
+        const double ms = 1000 * (now_s() - t0);
+        std::string dir;
+        int every = 1;
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            if (session_->metrics().size() > history_.size()) history_.push_back(session_->metrics().back());
+            status_.step_ms = ms;
+            dir = export_dir_;
+            every = export_every_;
+        }
+        if (!landed) {
+            publish(false);
+            continue;
+        }
+        const int frame = session_->frame();
+        if (!dir.empty() && frame % every == 0) {
+            try {
+                std::filesystem::create_directories(dir + "/frames");
+                if (session_->scene().output.masks) std::filesystem::create_directories(dir + "/masks");
+                session_->write_frame(dir, frame / every);
+                std::lock_guard<std::mutex> lock(mutex_);
+                ++status_.clean_frames_written;
+            } catch (const std::exception& e) {
+                std::lock_guard<std::mutex> lock(mutex_);
+                status_.error = std::string("export stopped: ") + e.what();
+                export_dir_.clear();
+                status_.clean_export_dir.clear();
+            }
+        }
+        publish(true);  // every landed frame is shown (and can be captured)
+        std::lock_guard<std::mutex> lock(mutex_);
+        step_request_ = false;
+        if (hold_every_ > 0 && frame % hold_every_ == 0) awaiting_capture_ = frame;
+        if (stop_at_ > 0 && frame >= stop_at_) playing_ = false;
+    }
+}
+
+}  // namespace aq::gui

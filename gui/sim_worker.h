@@ -1,0 +1,122 @@
+// SimWorker: the GUI's simulation thread. It owns the Session; the window sends commands and reads
+// snapshots (ARCHITECTURE.md: the GUI never owns simulation data, and CLI and GUI drive the same
+// Session, so a scene stepped here gives the frames `aquaform run` writes).
+#pragma once
+#include "scene.h"
+#include "session.h"
+#include "step_metrics.h"
+
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace aq::gui {
+
+// What the viewport draws, copied from the solver after a step.
+struct Snapshot {
+    unsigned serial = 0;                    // increases with every copy; 0: nothing yet
+    unsigned session = 0;                   // which load it belongs to
+    std::string scene_name;
+    CellField<2> phi, pressure, jump;       // m, Pa, Pa (jump: SPEC §2's J at the interface cells)
+    std::optional<CellField<2>> target;     // what the control aims at (the levelled target)
+    std::vector<Vec<2>> velocity;           // m/s at the cell centres
+    std::vector<Vec<2>> particles;          // m: the particle level set's particles
+    std::vector<signed char> particle_signs;
+    int frame = 0, n_frames = 0;
+    Real t = 0;
+    Index steps = 0;
+    bool control_active = false;
+    Real damping = 0;                       // 1/s in use
+    double volume_ratio = 0;                // controlled / target volume after match_volume
+    std::string gravity_note;               // app::gravity_note: the gain that holds the shape
+};
+
+// The solver parameters that change without a reset: applied between two steps.
+struct LiveParams {
+    FluidParams<2> fluid;
+    ControlParams control;
+};
+
+struct WorkerStatus {
+    bool has_session = false, playing = false, loading = false, finished = false;
+    std::string error;                      // the last failure (a scene that did not build, a divergence)
+    unsigned session = 0;
+    int frame = 0, n_frames = 0;
+    Real t = 0;
+    Index steps = 0;
+    double step_ms = 0;                     // wall time of the last step
+    std::string clean_export_dir;           // where clean frames go ("" = not exporting)
+    int clean_frames_written = 0;
+};
+
+class SimWorker {
+public:
+    // threads: OpenMP threads of the simulation (the window's thread needs a core too).
+    explicit SimWorker(int threads);
+    ~SimWorker();
+    SimWorker(const SimWorker&) = delete;
+    SimWorker& operator=(const SimWorker&) = delete;
+
+    // Builds a new Session from the scene on the worker thread and pauses. If it fails, the old
+    // session stays and status().error says why.
+    void load(const app::SceneConfig& scene);
+    void play(bool on);
+    void toggle_play();
+    void step_frame();                      // advance one frame, then pause
+    void set_speed(double realtime_factor); // simulated s per wall s; 0: as fast as it goes
+    void stop_at(int frame);                // pause when this frame has landed (0: never)
+    void set_live(const LiveParams& p);
+    // A painted target replaces the control and metrics target at once, shifted to the level that
+    // encloses the liquid's current volume (match_volume "target"), so the liquid can fill it.
+    void set_target(const CellField<2>& target);
+    // Clean frames: Session::write_frame into DIR/frames every `every` landed frames ("" stops).
+    void export_clean(const std::string& dir, int every);
+    // Window frames: after each landed frame that is a multiple of `every`, the worker waits until
+    // window_captured(frame) is called, so that the window sequence has no gaps (0: off).
+    void hold_for_window(int every);
+    int frame_awaiting_capture() const;     // 0: none
+    void window_captured(int frame);
+
+    // Copies the newest snapshot into out when it is newer than out.serial.
+    bool snapshot(Snapshot& out) const;
+    WorkerStatus status() const;
+    // Appends the metrics of the steps after `from` (counted over the current session) to out.
+    size_t metrics_since(size_t from, std::vector<StepMetrics>& out) const;
+
+private:
+    void run();
+    void publish(bool force);
+    bool build(const app::SceneConfig& scene);
+
+    int threads_;
+    mutable std::mutex mutex_;
+    std::condition_variable wake_;
+    std::thread thread_;
+    bool quit_ = false;
+
+    // Commands (under mutex_).
+    std::optional<app::SceneConfig> pending_load_;
+    std::optional<LiveParams> pending_live_;
+    std::optional<CellField<2>> pending_target_;
+    bool playing_ = false;
+    bool step_request_ = false;
+    double speed_ = 0;
+    int stop_at_ = 0;
+    std::string export_dir_;
+    int export_every_ = 1;
+    int hold_every_ = 0;
+    int awaiting_capture_ = 0;
+
+    // State (session_ only on the worker thread; the rest under mutex_).
+    std::unique_ptr<app::Session<2>> session_;
+    Snapshot snapshot_;
+    WorkerStatus status_;
+    std::vector<StepMetrics> history_;
+    double last_publish_ = 0;
+};
+
+}  // namespace aq::gui
