@@ -71,8 +71,10 @@ struct FrameStats {
     double worst_second = 1e9;         // fps of the slowest whole second
     int second_frames = 0;
     double second_start = 0;
-    void add(double t, double dt) {
+    double work = 0;                   // s spent drawing (the rest of a frame is the cap's sleep)
+    void add(double t, double dt, double busy) {
         ++frames;
+        work += busy;
         seconds += dt;
         if (second_start == 0) second_start = t;
         ++second_frames;
@@ -98,7 +100,7 @@ void toolbar(GuiState& s, SimWorker& worker, const WorkerStatus& st, double fps)
     tip("Read the scene file again (dropping the edits) and reset");
     ImGui::SameLine();
     ImGui::SetNextItemWidth(150);
-    if (ImGui::SliderFloat("speed", &s.speed, 0, 2, s.speed == 0 ? "max" : "%.2fx real time")) worker.set_speed(s.speed);
+    if (ImGui::SliderFloat("##speed", &s.speed, 0, 2, s.speed == 0 ? "speed: max" : "speed %.2fx")) worker.set_speed(s.speed);
     tip("Simulated seconds per wall-clock second (0: as fast as the machine goes)");
     ImGui::SameLine();
     ImGui::Text("frame %d/%d  t %.2f s  %.0f ms/step  %.0f fps", st.frame, st.n_frames, st.t, st.step_ms, fps);
@@ -260,8 +262,11 @@ int run_gui(const GuiOptions& o) {
             ImGui_ImplOpenGL3_NewFrame();
             ImGui_ImplGlfw_NewFrame();
             ImGui::NewFrame();
+            // No window backgrounds: glClear paints the same colour for free, while llvmpipe (Xvfb's
+            // software GL) pays for every blended pixel; two full-window quads cost 10 ms a frame.
             const ImGuiWindowFlags fixed = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
-                                           ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoBringToFrontOnFocus;
+                                           ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoBringToFrontOnFocus |
+                                           ImGuiWindowFlags_NoBackground;
             ImGui::SetNextWindowPos(ImVec2(0, 0));
             ImGui::SetNextWindowSize(ImVec2(k_side, k_height));
             ImGui::Begin("aquaform", nullptr, fixed);
@@ -291,7 +296,8 @@ int run_gui(const GuiOptions& o) {
             int fw = 0, fh = 0;
             glfwGetFramebufferSize(window, &fw, &fh);
             glViewport(0, 0, fw, fh);
-            glClearColor(0.1f, 0.1f, 0.12f, 1);
+            const ImVec4 bg = ImGui::GetStyle().Colors[ImGuiCol_WindowBg];
+            glClearColor(bg.x, bg.y, bg.z, 1);
             glClear(GL_COLOR_BUFFER_BIT);
             ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 
@@ -330,10 +336,11 @@ int run_gui(const GuiOptions& o) {
                     }
                     const double sim_s = now_s() - sim_start;
                     std::printf("aquaform gui: %s after %d frames; %d window frames in %.1f s while simulating: %.1f fps "
-                                "(slowest second %.1f fps); %lld steps, %.1f ms a step of wall time\n",
+                                "(slowest second %.1f fps, %.1f ms of work a frame); %lld steps, %.1f ms a step of wall time\n",
                                 o.screenshot.c_str(), snap.frame, stats.frames, stats.seconds,
                                 stats.seconds > 0 ? stats.frames / stats.seconds : 0.0,
                                 stats.worst_second < 1e8 ? stats.worst_second : 0.0,
+                                stats.frames ? 1000 * stats.work / stats.frames : 0.0,
                                 static_cast<long long>(snap.steps - std::max<Index>(steps_at_start, 0)),
                                 snap.steps > steps_at_start ? 1000 * sim_s / double(snap.steps - steps_at_start) : 0.0);
                     break;
@@ -342,6 +349,7 @@ int run_gui(const GuiOptions& o) {
             glfwSwapBuffers(window);
 
             const double t_end = now_s();
+            const double busy = t_end - t_frame;
             if (k_frame_budget > t_end - t_frame)
                 std::this_thread::sleep_for(std::chrono::duration<double>(k_frame_budget - (t_end - t_frame)));
             const double t_now = now_s();
@@ -353,7 +361,7 @@ int run_gui(const GuiOptions& o) {
                     steps_at_start = snap.steps;
                     sim_start = t_now;
                 }
-                stats.add(t_now, dt);
+                stats.add(t_now, dt, busy);
             }
         }
         if (s.sketch.job.valid()) s.sketch.job.wait();

@@ -55,6 +55,12 @@ std::array<unsigned char, 3> diverging_colour(double v, double range) {
     return w >= 0 ? lerp(white, red, w) : lerp(white, blue, -w);
 }
 
+std::array<unsigned char, 3> jump_colour(double v, double range) {
+    const double w = range > 0 ? std::clamp(v / range, -1.0, 1.0) : 0;
+    const Rgb grey{150, 150, 150}, red{215, 25, 28}, blue{30, 90, 220};
+    return w >= 0 ? lerp(grey, red, w) : lerp(grey, blue, -w);
+}
+
 std::array<unsigned char, 3> sequential_colour(double v, double range) {
     const double w = range > 0 ? std::clamp(v / range, 0.0, 1.0) : 0;
     const Rgb dark{37, 52, 148}, mid{65, 182, 196}, light{255, 255, 150};

@@ -44,9 +44,11 @@ struct ValueSegment {
 };
 std::vector<ValueSegment> interface_segments(const CellField<2>& phi, const CellField<2>& value);
 
-// Colour maps, RGB 0..255. diverging: blue (-range) - white (0) - red (+range); sequential:
-// dark blue (0) - yellow (range).
+// Colour maps, RGB 0..255. diverging: blue (-range) - white (0) - red (+range); jump_colour the
+// same through a mid grey, so that a J near 0 still shows against the white air and the blue
+// liquid; sequential: dark blue (0) - yellow (range).
 std::array<unsigned char, 3> diverging_colour(double v, double range);
+std::array<unsigned char, 3> jump_colour(double v, double range);
 std::array<unsigned char, 3> sequential_colour(double v, double range);
 
 }  // namespace aq::gui

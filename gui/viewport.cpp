@@ -57,11 +57,14 @@ bool same_picture(const ViewOptions& a, const ViewOptions& b) {
     return a.field == b.field && a.target_outline == b.target_outline && a.particles == b.particles;
 }
 
-void colour_bar(ImDrawList* dl, ImVec2 at, const char* label, double range, bool diverging) {
+enum class Map { Diverging, Jump, Sequential };
+
+void colour_bar(ImDrawList* dl, ImVec2 at, const char* label, double range, Map map) {
+    const bool diverging = map != Map::Sequential;
     const float w = 140, h = 10;
     for (int i = 0; i < 28; ++i) {
         const double v = diverging ? range * (2.0 * (i + 0.5) / 28 - 1) : range * (i + 0.5) / 28;
-        const auto c = diverging ? diverging_colour(v, range) : sequential_colour(v, range);
+        const auto c = map == Map::Jump ? jump_colour(v, range) : diverging ? diverging_colour(v, range) : sequential_colour(v, range);
         dl->AddRectFilled(ImVec2(at.x + w * i / 28, at.y), ImVec2(at.x + w * (i + 1) / 28 + 1, at.y + h), colour_u32(c));
     }
     dl->AddRect(ImVec2(at.x, at.y), ImVec2(at.x + w, at.y + h), IM_COL32(60, 60, 60, 255));
@@ -146,7 +149,6 @@ void draw_viewport(GuiState& s, const Snapshot& snap, ViewCache& cache) {
     ImGuiIO& io = ImGui::GetIO();
     ImDrawList* dl = ImGui::GetWindowDrawList();
     dl->PushClipRect(origin, ImVec2(origin.x + avail.x, origin.y + avail.y), true);
-    dl->AddRectFilled(origin, ImVec2(origin.x + avail.x, origin.y + avail.y), IM_COL32(70, 74, 82, 255));
     dl->AddImage(reinterpret_cast<ImTextureID>(static_cast<std::intptr_t>(cache.texture.id())), p0, p1);
 
     const GridShape<2>& g = snap.phi.shape;
@@ -157,7 +159,7 @@ void draw_viewport(GuiState& s, const Snapshot& snap, ViewCache& cache) {
     if (v.jump && cache.jump_range > 0) {
         const float thick = std::max(2.0f, 1.2f * scale * float(view_pixels_per_cell(g)));
         for (const ValueSegment& seg : cache.segments)
-            dl->AddLine(screen(seg.a), screen(seg.b), colour_u32(diverging_colour(seg.value, cache.jump_range)), thick);
+            dl->AddLine(screen(seg.a), screen(seg.b), colour_u32(jump_colour(seg.value, cache.jump_range)), thick);
     }
     if (v.velocity) {
         const int every = std::max(2, v.arrow_every);
@@ -186,14 +188,15 @@ void draw_viewport(GuiState& s, const Snapshot& snap, ViewCache& cache) {
     // Legends in the view's corner.
     float ly = origin.y + 6;
     if (v.jump && cache.jump_range > 0) {
-        colour_bar(dl, ImVec2(origin.x + 6, ly), "J at the interface, Pa", cache.jump_range, true);
+        colour_bar(dl, ImVec2(origin.x + 6, ly), "J at the interface, Pa", cache.jump_range, Map::Jump);
         ly += 32;
     }
     if (v.field != FieldOverlay::None && cache.field_range > 0) {
         const char* name = v.field == FieldOverlay::Pressure ? "pressure, Pa"
                            : v.field == FieldOverlay::Speed  ? "speed, m/s"
                                                              : "target SDF, m";
-        colour_bar(dl, ImVec2(origin.x + 6, ly), name, cache.field_range, v.field != FieldOverlay::Speed);
+        colour_bar(dl, ImVec2(origin.x + 6, ly), name, cache.field_range,
+                   v.field == FieldOverlay::Speed ? Map::Sequential : Map::Diverging);
     }
 
     // Mouse: wheel zooms about the cursor, right or middle drag pans, left paints.

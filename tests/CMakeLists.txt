@@ -36,3 +36,15 @@ add_dependencies(aquaform_tests aquaform)
 
 include(doctest)
 doctest_discover_tests(aquaform_tests)
+
+# The GUI smoke test under Xvfb (issue #5): screenshots of the default scene, checked by a small
+# OpenCV program.
+if(AQ_BUILD_GUI)
+  add_executable(gui_screenshot_check gui_screenshot_check.cpp)
+  target_link_libraries(gui_screenshot_check PRIVATE ${OpenCV_LIBS} aq_warnings)
+  target_include_directories(gui_screenshot_check SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  add_test(NAME gui_screenshot
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gui_smoke.sh $<TARGET_FILE:aquaform>
+                   $<TARGET_FILE:gui_screenshot_check> ${CMAKE_CURRENT_BINARY_DIR}/gui_smoke)
+  set_tests_properties(gui_screenshot PROPERTIES LABELS gui)
+endif()
