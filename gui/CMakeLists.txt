@@ -1,4 +1,15 @@
-# The GLFW + Dear ImGui front end (issue #5): a library the `aquaform` executable links.
+# The GUI (issue #5). aquaform_gui_model: what the window shows and edits, without GL or ImGui
+# (the simulation thread, the view picture, the edited scene), so that tests run it headless.
+# aquaform_gui: the GLFW + Dear ImGui window, a library the `aquaform` executable links.
+find_package(Threads REQUIRED)
+add_library(aquaform_gui_model STATIC
+  gui_state.cpp
+  sim_worker.cpp
+  view_image.cpp
+)
+target_include_directories(aquaform_gui_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(aquaform_gui_model PUBLIC aquaform_app aquaform_sim2d Threads::Threads PRIVATE aq_warnings)
+
 if(NOT AQ_BUILD_GUI)
   add_library(aquaform_gui INTERFACE)  # the executable then says the GUI was not built
   return()
@@ -13,9 +24,6 @@ pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 
 add_library(aquaform_gui STATIC
   gui_app.cpp
-  gui_state.cpp
-  sim_worker.cpp
-  view_image.cpp
   viewport.cpp
   widgets.cpp
   panels.cpp
@@ -24,10 +32,6 @@ add_library(aquaform_gui STATIC
   panel_sketch.cpp
   panel_output.cpp
 )
-target_include_directories(aquaform_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(aquaform_gui SYSTEM PRIVATE ${IMGUI_INCLUDEDIR} ${IMGUI_INCLUDEDIR}/backends)
 target_compile_definitions(aquaform_gui PUBLIC AQ_HAVE_GUI=1)
-target_link_libraries(aquaform_gui PUBLIC aquaform_app aquaform_sim2d
-                      PRIVATE PkgConfig::IMGUI glfw OpenGL::GL aq_warnings)
-find_package(Threads REQUIRED)
-target_link_libraries(aquaform_gui PUBLIC Threads::Threads)
+target_link_libraries(aquaform_gui PUBLIC aquaform_gui_model PRIVATE PkgConfig::IMGUI glfw OpenGL::GL aq_warnings)

@@ -27,8 +27,9 @@ add_executable(aquaform_tests
   test_control.cpp
   test_targets_2d.cpp
   test_sketch_canvas.cpp
+  test_gui_model.cpp
 )
-target_link_libraries(aquaform_tests PRIVATE aquaform_app doctest::doctest aq_warnings)
+target_link_libraries(aquaform_tests PRIVATE aquaform_app aquaform_gui_model doctest::doctest aq_warnings)
 target_compile_definitions(aquaform_tests PRIVATE
   AQ_EXE="$<TARGET_FILE:aquaform>"
   AQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
