@@ -121,6 +121,13 @@ int main(int argc, char** argv) {
     gui->add_option("SCENE", gui_scene, "2D scene file to open (default: the demo, casa_2d)");
     gui->add_option("--screenshot", screenshot, "Run --frames frames, save the window as this PNG and exit");
     gui->add_option("--frames", gui_frames, "Simulation frames before the screenshot")->check(CLI::PositiveNumber);
+    std::vector<std::string> gui_overlays;
+    std::string gui_tab;
+    gui->add_option("--overlays", gui_overlays, "Comma-separated overlays shown at the start: target, J, arrows, particles, "
+                                               "and one of pressure, sdf, speed (default: target,J)")
+        ->delimiter(',')
+        ->allow_extra_args(false);
+    gui->add_option("--tab", gui_tab, "Side bar tab open at the start: Scene, GFM jump, Sketch or Export");
     gui->add_option("--threads", gui_threads, "OpenMP threads of the simulation (default 1: the window needs a core)")
         ->check(CLI::Range(1, 4096));
 
@@ -172,6 +179,8 @@ int main(int argc, char** argv) {
         options.screenshot = screenshot;
         options.frames = gui_frames;
         options.threads = gui_threads;
+        options.overlays = gui_overlays;
+        options.tab = gui_tab;
         return aq::gui::run_gui(options);
 #else
         return no_gui();  // no subcommand, or `gui`

@@ -16,9 +16,13 @@
 #include <opencv2/imgproc.hpp>
 
 #include <unistd.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <thread>
@@ -53,16 +57,30 @@ cv::Mat read_window(GLFWwindow* window) {
     return bgr;
 }
 
-// Key presses, edge-triggered, ignored while a text field has the keyboard.
-struct Keys {
-    bool space = false, s = false, r = false;
-    bool pressed(GLFWwindow* w, int key, bool& was) {
-        const bool down = glfwGetKey(w, key) == GLFW_PRESS;
-        const bool edge = down && !was;
-        was = down;
-        return edge && !ImGui::GetIO().WantTextInput;
-    }
+// Space, S and R, queued by a GLFW key callback: polling glfwGetKey once a frame misses a tap
+// shorter than a frame. Dear ImGui's backend chains to this callback (installed before it).
+struct KeyQueue {
+    int toggle = 0, step = 0, reset = 0;
 };
+KeyQueue g_keys;
+void on_key(GLFWwindow*, int key, int, int action, int mods) {
+    if (action != GLFW_PRESS || mods != 0) return;
+    if (ImGui::GetCurrentContext() && ImGui::GetIO().WantTextInput) return;
+    if (key == GLFW_KEY_SPACE) ++g_keys.toggle;
+    if (key == GLFW_KEY_S) ++g_keys.step;
+    if (key == GLFW_KEY_R) ++g_keys.reset;
+}
+
+// SIGINT / SIGTERM close the window the normal way (the sketch folder is removed), then exit
+// 130 / 143 as an interrupted run does (INTERFACE.md).
+volatile std::sig_atomic_t g_signal = 0;
+void on_signal(int sig) { g_signal = sig; }
+
+void status_text(const char* text, const ImVec4& colour) {
+    ImGui::PushStyleColor(ImGuiCol_Text, colour);
+    ImGui::TextWrapped("%s", text);
+    ImGui::PopStyleColor();
+}
 
 // Frame rate while the simulation runs: the figure issue #5 asks for (>= 30 at 256^2).
 struct FrameStats {
@@ -87,8 +105,9 @@ struct FrameStats {
 };
 
 void toolbar(GuiState& s, SimWorker& worker, const WorkerStatus& st, double fps) {
-    if (ImGui::Button(st.playing ? "Pause" : "Play", ImVec2(60, 0))) worker.toggle_play();
-    tip("Run or pause the simulation (Space)");
+    if (ImGui::Button(st.playing ? "Pause" : st.finished ? "Done" : "Play", ImVec2(60, 0))) worker.toggle_play();
+    tip(st.finished ? "The run has reached its last frame: Reset (R) to run it again, or raise frames in the Scene tab"
+                    : "Run or pause the simulation (Space)");
     ImGui::SameLine();
     if (ImGui::Button("Step")) worker.step_frame();
     tip("Advance one frame (S)");
@@ -97,7 +116,7 @@ void toolbar(GuiState& s, SimWorker& worker, const WorkerStatus& st, double fps)
     tip("Build the simulation again from the edited scene and the painted sketches (R)");
     ImGui::SameLine();
     if (ImGui::Button("Reload")) s.reload_requested = true;
-    tip("Read the scene file again (dropping the edits) and reset");
+    tip("Read the scene last opened or saved again (the demo if none), dropping the edits, and reset");
     ImGui::SameLine();
     ImGui::SetNextItemWidth(150);
     if (ImGui::SliderFloat("##speed", &s.speed, 0, 2, s.speed == 0 ? "speed: max" : "speed %.2fx")) worker.set_speed(s.speed);
@@ -125,11 +144,18 @@ void toolbar(GuiState& s, SimWorker& worker, const WorkerStatus& st, double fps)
     ImGui::SameLine();
     if (ImGui::Button("Fit")) s.view.zoom = 1, s.view.pan_x = s.view.pan_y = 0;
     tip("Zoom and pan back to the whole domain (wheel zooms, right or middle drag pans)");
+    if (s.needs_reset) {
+        ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(0.95f, 0.65f, 0.2f, 1));
+        ImGui::TextUnformatted("Some edits apply at Reset:");
+        ImGui::PopStyleColor();
+        ImGui::SameLine();
+        if (ImGui::SmallButton("Reset now")) s.reset_requested = true;
+        ImGui::SameLine();
+    }
     if (!s.message.empty()) {
-        const ImVec4 colour = s.message_is_error ? ImVec4(1, 0.4f, 0.35f, 1) : ImVec4(0.7f, 0.85f, 1, 1);
-        ImGui::TextColored(colour, "%s", s.message.c_str());
-    } else if (!st.error.empty()) {
-        ImGui::TextColored(ImVec4(1, 0.4f, 0.35f, 1), "%s", st.error.c_str());
+        status_text(s.message.c_str(), s.message_is_error ? ImVec4(1, 0.4f, 0.35f, 1) : ImVec4(0.7f, 0.85f, 1, 1));
+    } else if (st.finished) {
+        status_text("finished: the run reached its last frame; Reset (R) runs it again", ImVec4(0.7f, 0.85f, 1, 1));
     } else {
         ImGui::TextDisabled("Space play/pause, S step, R reset; paint in the Sketch tab");
     }
@@ -141,10 +167,17 @@ void update_painted_target(GuiState& s, SimWorker& worker, const Snapshot& snap)
     SketchState& k = s.sketch;
     if (k.job.valid() && k.job.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
         const std::optional<CellField<2>> sdf = k.job.get();
-        if (sdf) worker.set_target(*sdf);
-        else s.say("the painted target covers no cell (or every cell) of the grid", true);
+        if (sdf) {
+            worker.set_target(*sdf);
+            if (s.message_is_error && s.message.rfind("the painted target", 0) == 0) s.say("");
+        } else {
+            s.say("the painted target covers every cell of the grid (or none): erase some of it", true);
+        }
     }
-    if (!k.target_painted || k.job.valid() || k.target.revision() == k.sent_revision || snap.serial == 0) return;
+    // An empty canvas (just cleared) keeps the last target until something is painted.
+    if (!k.target_painted || k.job.valid() || k.target.revision() == k.sent_revision || snap.serial == 0 ||
+        k.target.empty())
+        return;
     const double t = now_s();
     if (k.stroke_active && t - k.last_sent < 0.1) return;
     sim2d::SketchCanvas copy(k.target.width(), k.target.height());
@@ -153,6 +186,13 @@ void update_painted_target(GuiState& s, SimWorker& worker, const Snapshot& snap)
     k.job = std::async(std::launch::async, [copy = std::move(copy), grid]() { return copy.sdf(grid); });
     k.sent_revision = k.target.revision();
     k.last_sent = t;
+}
+
+const char* panel_titles() {
+    static std::string list;
+    if (list.empty())
+        for (const Panel& p : panels()) list += (list.empty() ? "\"" : ", \"") + std::string(p.title) + "\"";
+    return list.c_str();
 }
 
 app::SceneConfig initial_scene(const GuiOptions& o) {
@@ -166,8 +206,30 @@ app::SceneConfig initial_scene(const GuiOptions& o) {
 
 }  // namespace
 
+void apply_overlays(const std::vector<std::string>& words, ViewOptions& v) {
+    if (words.empty()) return;
+    v = ViewOptions{};
+    v.target_outline = v.jump = false;
+    for (const std::string& w : words) {
+        if (w == "target") v.target_outline = true;
+        else if (w == "J" || w == "j") v.jump = true;
+        else if (w == "arrows") v.velocity = true;
+        else if (w == "particles") v.particles = true;
+        else if (w == "pressure") v.field = FieldOverlay::Pressure;
+        else if (w == "sdf") v.field = FieldOverlay::TargetSdf;
+        else if (w == "speed") v.field = FieldOverlay::Speed;
+        else
+            throw app::InputError("--overlays: unknown overlay \"" + w +
+                                  "\"; expected target, J, arrows, particles, pressure, sdf or speed");
+    }
+}
+
 int run_gui(const GuiOptions& o) {
-    app::SceneConfig scene = initial_scene(o);  // bad scenes fail before a window opens
+    app::SceneConfig scene = initial_scene(o);  // bad input fails before a window opens
+    ViewOptions view_options;
+    apply_overlays(o.overlays, view_options);
+    if (!o.tab.empty() && std::none_of(panels().begin(), panels().end(), [&](const Panel& p) { return o.tab == p.title; }))
+        throw app::InputError("--tab: no tab \"" + o.tab + "\"; expected one of " + panel_titles());
 
     glfwSetErrorCallback(on_glfw_error);
     if (!glfwInit()) {
@@ -190,6 +252,15 @@ int run_gui(const GuiOptions& o) {
     glfwMakeContextCurrent(window);
     glfwSwapInterval(o.screenshot.empty() ? 1 : 0);
 
+#ifdef _OPENMP
+    // The window's thread composes pictures with one thread: an OpenMP team of two here spins on
+    // the core the simulation thread needs (libgomp's busy-wait was 8 % of all samples in perf).
+    omp_set_num_threads(1);
+#endif
+    glfwSetKeyCallback(window, on_key);  // before ImGui's backend, which chains to it
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();
     ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini left in the user's folder
@@ -201,7 +272,10 @@ int run_gui(const GuiOptions& o) {
     {
         GuiState s;
         s.scene = scene;
+        s.view = view_options;
+        bool first_frame = true;
         s.scene_path = o.scene_path.empty() ? "my_scene.json" : o.scene_path;
+        s.loaded_path = o.scene_path;
         fit_canvases(s);
         const std::string work_dir =
             (std::filesystem::temp_directory_path() / ("aquaform-gui-" + std::to_string(getpid()))).string();
@@ -214,7 +288,7 @@ int run_gui(const GuiOptions& o) {
         }
         Snapshot snap;
         ViewCache view;
-        Keys keys;
+        unsigned seen_error = 0, seen_session = 0;
         FrameStats stats;
         double last = now_s(), fps = 0;
         Index steps_at_start = -1;
@@ -227,14 +301,34 @@ int run_gui(const GuiOptions& o) {
             worker.snapshot(snap);
 
             // Requests of the panels and keys, then what changed live.
-            if (keys.pressed(window, GLFW_KEY_SPACE, keys.space)) worker.toggle_play();
-            if (keys.pressed(window, GLFW_KEY_S, keys.s)) worker.step_frame();
-            if (keys.pressed(window, GLFW_KEY_R, keys.r)) s.reset_requested = true;
+            for (; g_keys.toggle > 0; --g_keys.toggle) worker.toggle_play();
+            for (; g_keys.step > 0; --g_keys.step) worker.step_frame();
+            if (g_keys.reset > 0) s.reset_requested = true;
+            g_keys.reset = 0;
+            if (g_signal) break;
+            // What the worker reports: a failure once, a new simulation (clearing stale messages).
+            if (st.error_serial != seen_error) {
+                seen_error = st.error_serial;
+                s.say(st.error, true);
+                s.awaiting_build = false;
+            }
+            if (st.session != seen_session) {
+                seen_session = st.session;
+                if (s.awaiting_build) {
+                    s.needs_reset = false;
+                    s.awaiting_build = false;
+                    s.say("");
+                }
+                // A Reset built the painted target into the scene; a job still computing it for
+                // the old grid is dropped by the worker (its grid does not match).
+                s.sketch.sent_revision = s.sketch.target.revision();
+                if (s.exports.running && s.exports.window) worker.hold_for_window(s.exports.every);
+            }
             if (s.reload_requested) {
                 s.reload_requested = false;
                 try {
                     GuiOptions again = o;
-                    again.scene_path = s.scene_path == "my_scene.json" && o.scene_path.empty() ? "" : s.scene_path;
+                    again.scene_path = s.loaded_path;
                     s.scene = initial_scene(again);
                                 fit_canvases(s);
                     s.reset_requested = true;
@@ -247,8 +341,8 @@ int run_gui(const GuiOptions& o) {
                 s.reset_requested = false;
                 try {
                     worker.load(scene_with_sketches(s, work_dir, "sketch"));
-                    s.needs_reset = false;
-                    s.sketch.sent_revision = s.sketch.target.revision();
+                    s.awaiting_build = true;  // needs_reset clears once it has built
+                    s.say("building the simulation ...");
                 } catch (const std::exception& e) {
                     s.say(e.what(), true);
                 }
@@ -271,16 +365,18 @@ int run_gui(const GuiOptions& o) {
             ImGui::SetNextWindowSize(ImVec2(k_side, k_height));
             ImGui::Begin("aquaform", nullptr, fixed);
             PanelContext ctx{s, worker, snap, st};
-            ImGui::BeginChild("tabs", ImVec2(0, 430));
+            // The tab bar stays put; a tab's contents scroll under it when they are longer.
             if (ImGui::BeginTabBar("panels")) {
                 for (const Panel& p : panels())
-                    if (ImGui::BeginTabItem(p.title)) {
+                    if (ImGui::BeginTabItem(p.title, nullptr,
+                                            first_frame && o.tab == p.title ? ImGuiTabItemFlags_SetSelected : 0)) {
+                        ImGui::BeginChild("tab", ImVec2(0, 420));
                         p.draw(ctx);
+                        ImGui::EndChild();
                         ImGui::EndTabItem();
                     }
                 ImGui::EndTabBar();
             }
-            ImGui::EndChild();
             section("plots");
             plots_panel(ctx);
             ImGui::End();
@@ -293,6 +389,7 @@ int run_gui(const GuiOptions& o) {
             ImGui::End();
 
             ImGui::Render();
+            first_frame = false;
             int fw = 0, fh = 0;
             glfwGetFramebufferSize(window, &fw, &fh);
             glViewport(0, 0, fw, fh);
@@ -339,7 +436,7 @@ int run_gui(const GuiOptions& o) {
                                 "(slowest second %.1f fps, %.1f ms of work a frame); %lld steps, %.1f ms a step of wall time\n",
                                 o.screenshot.c_str(), snap.frame, stats.frames, stats.seconds,
                                 stats.seconds > 0 ? stats.frames / stats.seconds : 0.0,
-                                stats.worst_second < 1e8 ? stats.worst_second : 0.0,
+                                stats.worst_second < 1e8 ? stats.worst_second : stats.frames / std::max(stats.seconds, 1e-9),
                                 stats.frames ? 1000 * stats.work / stats.frames : 0.0,
                                 static_cast<long long>(snap.steps - std::max<Index>(steps_at_start, 0)),
                                 snap.steps > steps_at_start ? 1000 * sim_s / double(snap.steps - steps_at_start) : 0.0);
@@ -368,6 +465,7 @@ int run_gui(const GuiOptions& o) {
         std::error_code ignored;
         std::filesystem::remove_all(work_dir, ignored);
     }
+    if (g_signal) code = 128 + g_signal;
     ImGui_ImplOpenGL3_Shutdown();
     ImGui_ImplGlfw_Shutdown();
     ImGui::DestroyContext();

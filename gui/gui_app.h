@@ -1,6 +1,7 @@
 // The GUI's entry point: `aquaform` with no arguments and `aquaform gui [SCENE]` (INTERFACE.md).
 #pragma once
 #include <string>
+#include <vector>
 
 namespace aq::gui {
 
@@ -9,7 +10,14 @@ struct GuiOptions {
     std::string screenshot;            // "" : interactive; else run `frames` frames, save the window, exit
     int frames = 10;                   // simulation frames before the screenshot
     int threads = 1;                   // OpenMP threads of the simulation (the window needs the other core)
+    std::vector<std::string> overlays; // empty: target and J; else any of target, J, arrows, particles and one
+                                       // field of pressure, sdf, speed
+    std::string tab;                   // the side bar tab open at the start ("" : the first)
 };
+
+// Applies an --overlays list to the view; InputError naming the word and the accepted ones.
+struct ViewOptions;
+void apply_overlays(const std::vector<std::string>& words, ViewOptions& view);
 
 // Opens the 1280x800 window and runs until it is closed (or the screenshot is written). Returns the
 // exit code: 0; 1 when the simulation failed in screenshot mode; 2 without a display (one line

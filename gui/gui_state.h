@@ -51,7 +51,8 @@ struct PlotHistory {
 
 struct GuiState {
     app::SceneConfig scene;            // being edited; Reset builds the simulation from it
-    std::string scene_path;            // Open / Save / Reload
+    std::string scene_path;            // the file field of Open / Save
+    std::string loaded_path;           // what Reload reads: the scene last opened or saved ("" : the demo)
     bool needs_reset = false;          // an edit that only a Reset applies (resolution, model, ...)
     bool live_dirty = false;           // a live parameter changed: send live_params(scene) to the worker
     ViewOptions view;
@@ -62,6 +63,7 @@ struct GuiState {
     std::string message;               // the status line (errors in red)
     bool message_is_error = false;
     bool reset_requested = false;      // panels ask; the main loop acts (R, the Reset button)
+    bool awaiting_build = false;       // a Reset was sent; needs_reset clears once it has built
     bool reload_requested = false;
     bool quit_requested = false;
 

@@ -51,7 +51,7 @@ void multi_plot(const char* label, const std::vector<Series>& series, float heig
 
 void line_plot(const char* label, const std::vector<float>& v, const char* format, const char* tip_text) {
     char overlay[96];
-    if (v.empty()) std::snprintf(overlay, sizeof overlay, "%s: -", label);
+    if (v.empty() || std::isnan(v.back())) std::snprintf(overlay, sizeof overlay, "%s: -", label);
     else std::snprintf(overlay, sizeof overlay, format, label, double(v.back()));
     const auto [lo, hi] = v.empty() ? std::pair<float, float>{0, 1} : std::pair<float, float>{*std::min_element(v.begin(), v.end()),
                                                                                               *std::max_element(v.begin(), v.end())};
@@ -79,7 +79,11 @@ void plots_panel(PanelContext& ctx) {
     };
     ImGui::PushID("plots");
     ImGui::PushID(0);
-    line_plot("IoU", pick([](const StepMetrics& m) { return std::isnan(m.iou_target) ? 0.0 : m.iou_target; }), "%s %.4f",
+    std::vector<float> iou = pick([](const StepMetrics& m) { return m.iou_target; });
+    if (!iou.empty() && std::isnan(iou.back())) iou.clear();  // no target: "IoU: -"
+    for (float& x : iou)
+        if (std::isnan(x)) x = 0;  // steps before a target was painted
+    line_plot("IoU", iou, "%s %.4f",
               "Intersection over union of the liquid (or the bubbles' air) with the target (SPEC §9)");
     ImGui::PopID();
     ImGui::PushID(1);
@@ -124,15 +128,19 @@ void export_panel(PanelContext& ctx) {
     tip("The whole window, overlays and panels included (the simulation waits for each capture)");
     ImGui::EndDisabled();
     if (!e.running) {
-        if (ImGui::Button("Start export") && (e.clean || e.window)) {
+        const bool start = ImGui::Button("Start export");
+        if (start && !e.clean && !e.window) s.say("tick clean frames or window (or both) to export", true);
+        if (start && (e.clean || e.window)) {
             if (e.clean) ctx.worker.export_clean(e.dir, e.every);
             if (e.window) ctx.worker.hold_for_window(e.every);
             e.window_written = 0;
             e.running = true;
-            s.say("exporting to " + e.dir + "; press Play");
+            s.say("exporting to " + e.dir + (ctx.status.playing ? "" : "; press Play"));
         }
         tip("Frames that land from now on are written");
     } else {
+        // The worker stops a clean export whose folder cannot be written (its error says why).
+        if (e.clean && ctx.status.clean_export_dir.empty() && !e.window) e.running = false;
         if (ImGui::Button("Stop export")) {
             ctx.worker.export_clean("", 1);
             ctx.worker.hold_for_window(0);

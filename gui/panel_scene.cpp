@@ -45,8 +45,7 @@ void open_scene(GuiState& s, const std::string& path) {
         if (scene.dim != 2)
             throw app::InputError(path + ": the GUI shows 2D scenes so far (\"dim\": 2); run 3D scenes with `aquaform run`");
         s.scene = scene;
-        s.scene_path = path;
-        s.live_dirty = true;
+        s.scene_path = s.loaded_path = path;
         fit_canvases(s);
         s.reset_requested = true;
         s.say("opened " + path);
@@ -64,6 +63,7 @@ void save_scene(GuiState& s, const std::string& path) {
         std::ofstream out(path);
         out << app::scene_to_string(scene);
         if (!out) throw std::runtime_error("cannot write " + path);
+        s.loaded_path = path;
         s.say("saved " + path + ((s.sketch.target_painted || s.sketch.source_painted) ? " (with its sketches beside it)" : ""));
     } catch (const std::exception& e) {
         s.say(e.what(), true);
@@ -83,7 +83,7 @@ void scene_panel(PanelContext& ctx) {
     tip("Write the edited scene (every key, resolved) to the file; painted sketches are saved beside it as PNGs.");
     ImGui::SameLine();
     if (ImGui::Button("Reload")) s.reload_requested = true;
-    tip("Read the scene file again, dropping the edits, and reset.");
+    tip("Read the scene last opened or saved again (the demo if none), dropping the edits, and reset.");
 
     section("grid");
     int n = s.scene.res[0];
@@ -105,10 +105,6 @@ void scene_panel(PanelContext& ctx) {
     if (real_slider("fps", fps, 1, 120, "frames per second of simulated time")) {
         s.scene.time.fps = fps;
         s.needs_reset = true;
-    }
-    if (s.needs_reset) {
-        ImGui::TextColored(ImVec4(0.9f, 0.6f, 0.2f, 1), "Some edits apply at Reset (R).");
-        if (ImGui::Button("Reset now")) s.reset_requested = true;
     }
 }
 

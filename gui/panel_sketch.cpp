@@ -49,6 +49,7 @@ void sketch_panel(PanelContext& ctx) {
         if (ImGui::Button("Clear")) {
             c.clear();
             mark_painted(s, b);
+            if (b == Brush::Target) s.say("target cleared: paint a new one (the last target acts until then)");
         }
         tip("Empty this canvas (the painted shape then replaces the scene's once you paint again).");
         ImGui::SameLine();

@@ -147,13 +147,18 @@ size_t SimWorker::metrics_since(size_t from, std::vector<StepMetrics>& out) cons
     return history_.size();
 }
 
+void SimWorker::fail(const std::string& what) {
+    status_.error = what;
+    ++status_.error_serial;
+}
+
 bool SimWorker::build(const app::SceneConfig& scene) {
     try {
         auto session = std::make_unique<app::Session<2>>(scene);
         session_ = std::move(session);
     } catch (const std::exception& e) {
         std::lock_guard<std::mutex> lock(mutex_);
-        status_.error = e.what();
+        fail(std::string("Reset failed, the simulation is unchanged: ") + e.what());
         status_.loading = false;
         return false;
     }
@@ -161,6 +166,7 @@ bool SimWorker::build(const app::SceneConfig& scene) {
     history_.clear();
     status_.error.clear();
     status_.loading = false;
+    status_.step_ms = 0;
     status_.has_session = true;
     ++status_.session;
     awaiting_capture_ = 0;
@@ -220,7 +226,7 @@ void SimWorker::run() {
 #ifdef _OPENMP
     omp_set_num_threads(std::max(1, threads_));  // this thread's parallel regions only
 #endif
-    double play_wall = 0, play_sim = 0;
+    double play_wall = 0, play_sim = 0, last_speed = 0;
     bool was_playing = false;
     for (;;) {
         std::optional<app::SceneConfig> load;
@@ -244,11 +250,14 @@ void SimWorker::run() {
             const bool can_step = session_ && !session_->finished() && awaiting_capture_ == 0;
             step_now = can_step && (playing_ || step_request_);
             speed = speed_;
-            if (playing_ && !was_playing) {
+            // Real time x speed is counted from when the play (or the speed) last changed; counted
+            // from the start, slowing down would wait until the wall clock caught up.
+            if ((playing_ && !was_playing) || speed != last_speed) {
                 play_wall = now_s();
                 play_sim = session_ ? session_->time() : 0;
             }
             was_playing = playing_;
+            last_speed = speed;
         }
         if (load) {
             if (build(*load)) publish(true);
@@ -265,16 +274,20 @@ void SimWorker::run() {
             solver.params().control = live->control;
             solver.params().control.match_volume = match;  // applied once, at set-up
         }
+        // A target computed for the grid of an earlier session (a Reset changed the resolution
+        // while it was being computed) is dropped; the window computes it again for this grid.
+        if (target && target->shape.res != solver.grid().res) target.reset();
         if (target) {
             try {
                 const Real level = level_for_volume(*target, liquid_volume(solver.phi()));
                 CellField<2> levelled = *target;
                 for (Real& v : levelled.data) v -= level;
-                solver.set_target(*target);
+                // The metrics measure the shape the liquid can fill, the one the view outlines.
+                solver.set_target(levelled);
                 solver.set_control_target(levelled);
             } catch (const std::exception& e) {
                 std::lock_guard<std::mutex> lock(mutex_);
-                status_.error = std::string("the painted target: ") + e.what();
+                fail(std::string("the painted target: ") + e.what());
             }
             publish(true);
         }
@@ -293,7 +306,7 @@ void SimWorker::run() {
             landed = session_->step();
         } catch (const std::exception& e) {
             std::lock_guard<std::mutex> lock(mutex_);
-            status_.error = std::string("the simulation failed at ") + e.what() + " (Reset or Reload)";
+            fail(std::string("the simulation failed at ") + e.what() + " (Reset or Reload)");
             playing_ = false;
             step_request_ = false;
             continue;
@@ -322,7 +335,7 @@ void SimWorker::run() {
                 ++status_.clean_frames_written;
             } catch (const std::exception& e) {
                 std::lock_guard<std::mutex> lock(mutex_);
-                status_.error = std::string("export stopped: ") + e.what();
+                fail(std::string("export stopped: ") + e.what());
                 export_dir_.clear();
                 status_.clean_export_dir.clear();
             }
@@ -331,7 +344,7 @@ void SimWorker::run() {
         std::lock_guard<std::mutex> lock(mutex_);
         step_request_ = false;
         if (hold_every_ > 0 && frame % hold_every_ == 0) awaiting_capture_ = frame;
-        if (stop_at_ > 0 && frame >= stop_at_) playing_ = false;
+        if ((stop_at_ > 0 && frame >= stop_at_) || session_->finished()) playing_ = false;
     }
 }
 

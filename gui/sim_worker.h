@@ -44,6 +44,7 @@ struct LiveParams {
 struct WorkerStatus {
     bool has_session = false, playing = false, loading = false, finished = false;
     std::string error;                      // the last failure (a scene that did not build, a divergence)
+    unsigned error_serial = 0;              // increases with every failure, so the window shows each once
     unsigned session = 0;
     int frame = 0, n_frames = 0;
     Real t = 0;
@@ -90,6 +91,7 @@ public:
 private:
     void run();
     void publish(bool force);
+    void fail(const std::string& what);     // records an error (under mutex_)
     bool build(const app::SceneConfig& scene);
 
     int threads_;

@@ -4,6 +4,8 @@
 #include "frame_image.h"
 #include "scene.h"
 
+#include <opencv2/imgproc.hpp>
+
 #include <algorithm>
 #include <cmath>
 
@@ -21,28 +23,6 @@ Rgb lerp(const Rgb& a, const Rgb& b, double w) {
 
 void blend_into(cv::Vec4b& px, const Rgb& c, double w) {
     for (int k = 0; k < 3; ++k) px[k] = static_cast<unsigned char>(px[k] + w * (c[k] - px[k]));
-}
-
-// The overlay's value at a domain point, and whether it is drawn there: pressure only where the
-// model solved for it (the liquid in the free-surface model), the SDF everywhere.
-bool overlay_value(const Snapshot& s, FieldOverlay field, const Vec<2>& x, double& v) {
-    switch (field) {
-    case FieldOverlay::Pressure:
-        v = sim2d::sample_extrapolated(s.pressure, x).value;
-        return true;
-    case FieldOverlay::TargetSdf:
-        if (!s.target) return false;
-        v = sim2d::sample_extrapolated(*s.target, x).value;
-        return true;
-    case FieldOverlay::Speed: {
-        const GridShape<2>& g = s.phi.shape;
-        const int i = std::clamp(int(x.x() / g.h), 0, g.res[0] - 1), j = std::clamp(int(x.y() / g.h), 0, g.res[1] - 1);
-        v = s.velocity[size_t(g.index(IVec<2>(i, j)))].norm();
-        return true;
-    }
-    case FieldOverlay::None: break;
-    }
-    return false;
 }
 
 }  // namespace
@@ -93,37 +73,57 @@ cv::Mat compose_view(const Snapshot& s, const ViewOptions& o, const cv::Mat& tar
     const GridShape<2>& g = s.phi.shape;
     const int ppc = view_pixels_per_cell(g);
     const cv::Mat bgr = sim2d::render_frame(s.phi, o.target_outline && s.target ? &*s.target : nullptr, ppc);
-    cv::Mat rgba(bgr.rows, bgr.cols, CV_8UC4);
-    for (int r = 0; r < bgr.rows; ++r)
-        for (int c = 0; c < bgr.cols; ++c) {
-            const cv::Vec3b p = bgr.at<cv::Vec3b>(r, c);
-            rgba.at<cv::Vec4b>(r, c) = cv::Vec4b(p[2], p[1], p[0], 255);
-        }
+    cv::Mat rgba;
+    cv::cvtColor(bgr, rgba, cv::COLOR_BGR2RGBA);
     const Real pixel = g.h / ppc;
-    const auto domain_point = [&](int r, int c) {
-        return Vec<2>(g.origin.x() + (c + 0.5) * pixel, g.origin.y() + (rgba.rows - r - 0.5) * pixel);
-    };
 
     if (o.field != FieldOverlay::None) {
+        // The field at the cells, resampled to the picture by OpenCV's bilinear resize (cell centres
+        // land on pixel centres): sampling every pixel through the solver's interpolation took
+        // 40 ms a picture at 512^2 and pulled the window under 30 fps.
         const double range = overlay_range(s, o.field);
-        const double band = 4 * g.h;  // SDF: a darker line every 4 cells shows the distance's levels
-        for (int r = 0; r < rgba.rows; ++r)
-            for (int c = 0; c < rgba.cols; ++c) {
-                const Vec<2> x = domain_point(r, c);
+        cv::Mat value(g.res[1], g.res[0], CV_32FC1), shown(g.res[1], g.res[0], CV_32FC1);
+        for (int j = 0; j < g.res[1]; ++j)
+            for (int i = 0; i < g.res[0]; ++i) {
+                const IVec<2> c(i, j);
+                const size_t k = size_t(g.index(c));
                 double v = 0;
-                if (!overlay_value(s, o.field, x, v)) continue;
-                // In the free-surface model the air has no pressure: keep it clear.
-                if (o.field == FieldOverlay::Pressure && sim2d::sample_extrapolated(s.phi, x).value > 0 &&
-                    s.pressure.data.size() && s.pressure(IVec<2>(std::clamp(int(x.x() / g.h), 0, g.res[0] - 1),
-                                                                 std::clamp(int(x.y() / g.h), 0, g.res[1] - 1))) == 0)
-                    continue;
+                bool on = true;
+                switch (o.field) {
+                case FieldOverlay::Pressure:
+                    v = s.pressure.data[k];
+                    on = s.phi.data[k] < 0 || v != 0;  // the free-surface model's air has no pressure
+                    break;
+                case FieldOverlay::TargetSdf:
+                    on = s.target.has_value();
+                    v = on ? s.target->data[k] : 0;
+                    break;
+                case FieldOverlay::Speed: v = s.velocity[k].norm(); break;
+                case FieldOverlay::None: on = false; break;
+                }
+                const int row = g.res[1] - 1 - j;  // row 0 is the top
+                value.at<float>(row, i) = float(v);
+                shown.at<float>(row, i) = on ? 1.0f : 0.0f;
+            }
+        cv::Mat value_px, shown_px;
+        cv::resize(value, value_px, rgba.size(), 0, 0, cv::INTER_LINEAR);
+        cv::resize(shown, shown_px, rgba.size(), 0, 0, cv::INTER_LINEAR);
+        const double band = 4 * g.h;  // SDF: a darker line every 4 cells shows the distance's levels
+        for (int r = 0; r < rgba.rows; ++r) {
+            const float* vr = value_px.ptr<float>(r);
+            const float* sr = shown_px.ptr<float>(r);
+            cv::Vec4b* out = rgba.ptr<cv::Vec4b>(r);
+            for (int c = 0; c < rgba.cols; ++c) {
+                if (sr[c] <= 0) continue;
+                const double v = vr[c];
                 Rgb col = o.field == FieldOverlay::Speed ? sequential_colour(v, range) : diverging_colour(v, range);
                 if (o.field == FieldOverlay::TargetSdf) {
                     const double f = std::abs(std::fmod(v, band)) / band;
-                    if (f < 0.06 || f > 0.94) col = lerp(col, Rgb{40, 40, 40}, 0.5);
+                    if (f < 0.08 || f > 0.92) col = lerp(col, Rgb{40, 40, 40}, 0.5);
                 }
-                blend_into(rgba.at<cv::Vec4b>(r, c), col, 0.6);
+                blend_into(out[c], col, 0.6 * std::min(1.0f, sr[c]));
             }
+        }
     }
 
     if (o.particles) {
@@ -140,13 +140,14 @@ cv::Mat compose_view(const Snapshot& s, const ViewOptions& o, const cv::Mat& tar
     // Painted sketches: tinted where painted, so the stroke shows before the SDF catches up.
     const auto tint = [&](const cv::Mat& canvas, const Rgb& colour) {
         if (canvas.empty()) return;
-        for (int r = 0; r < rgba.rows; ++r)
-            for (int c = 0; c < rgba.cols; ++c) {
-                const int cr = std::min(canvas.rows - 1, r * canvas.rows / rgba.rows);
-                const int cc = std::min(canvas.cols - 1, c * canvas.cols / rgba.cols);
-                const float w = canvas.at<float>(cr, cc);
-                if (w > 0) blend_into(rgba.at<cv::Vec4b>(r, c), colour, 0.45 * w);
-            }
+        cv::Mat w;
+        cv::resize(canvas, w, rgba.size(), 0, 0, cv::INTER_LINEAR);
+        for (int r = 0; r < rgba.rows; ++r) {
+            const float* wr = w.ptr<float>(r);
+            cv::Vec4b* out = rgba.ptr<cv::Vec4b>(r);
+            for (int c = 0; c < rgba.cols; ++c)
+                if (wr[c] > 0) blend_into(out[c], colour, 0.45 * wr[c]);
+        }
     };
     tint(target_canvas, Rgb{236, 92, 28});
     tint(source_canvas, Rgb{40, 170, 80});

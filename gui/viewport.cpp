@@ -81,6 +81,12 @@ void refresh(GuiState& s, const Snapshot& snap, ViewCache& cache) {
     const bool canvases = cache.target_revision != s.sketch.target.revision() ||
                           cache.source_revision != s.sketch.source.revision();
     if (cache.valid && !new_state && !canvases && same_picture(cache.drawn, s.view)) return;
+    // A new state alone redraws the picture at most 20 times a second: composing it costs 10-25 ms
+    // of the window's thread (more with a field overlay), and a fast small grid publishes a state
+    // every 20 ms, which would pull the window under 30 fps. Edits (canvas, options) redraw at once.
+    const double now = ImGui::GetTime();
+    if (cache.valid && !canvases && same_picture(cache.drawn, s.view) && now - cache.drawn_at < 0.05) return;
+    cache.drawn_at = now;
     static const cv::Mat none;
     const cv::Mat& tc = s.sketch.target_painted ? s.sketch.target.coverage() : none;
     const cv::Mat& sc = s.sketch.source_painted ? s.sketch.source.coverage() : none;
@@ -99,8 +105,9 @@ void refresh(GuiState& s, const Snapshot& snap, ViewCache& cache) {
     cache.valid = true;
 }
 
-// Left button: the brush (Shift or the eraser box: erase). The first stroke on a canvas that
-// holds the scene's shape starts from that shape, so painting edits the target in place.
+// Left button: the brush (Shift or the eraser box: erase). The first stroke on a canvas starts
+// from the shape it replaces, so painting edits it in place: the target canvas from the target,
+// the source canvas from the liquid as it is now.
 void paint(GuiState& s, const Snapshot& snap, const Vec<2>& x, bool pressed) {
     SketchState& k = s.sketch;
     if (!pressed || k.brush == Brush::Off) {

@@ -28,6 +28,7 @@ struct ViewCache {
     unsigned serial = 0, target_revision = 0, source_revision = 0;
     ViewOptions drawn;                  // the options the texture was made with
     bool valid = false;
+    double drawn_at = 0;                // s (ImGui time) of the last redraw
     std::vector<ValueSegment> segments; // the interface with J, for `serial`
     double jump_range = 0;              // Pa, the J colour bar's half range
     double field_range = 0;             // the field overlay's colour bar range

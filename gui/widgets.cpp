@@ -28,6 +28,10 @@ void help_marker(const char* text) {
 }
 
 bool real_slider(const char* label, double& v, double lo, double hi, const char* tip_text, bool log, const char* format) {
+    // A scene may hold a value beyond the usual range (sigma 24.5 in the rising-bubble benchmark):
+    // the range grows to hold it rather than clamp it at the first drag.
+    if (v > hi) hi = 1.5 * v;
+    if (v < lo) lo = v < 0 ? 1.5 * v : v;
     const ImGuiSliderFlags flags = log ? ImGuiSliderFlags_Logarithmic : ImGuiSliderFlags_None;
     const bool changed = ImGui::SliderScalar(label, ImGuiDataType_Double, &v, &lo, &hi, format, flags);
     tip(tip_text);
