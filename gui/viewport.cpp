@@ -7,6 +7,7 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 
@@ -81,12 +82,15 @@ void refresh(GuiState& s, const Snapshot& snap, ViewCache& cache) {
     const bool canvases = cache.target_revision != s.sketch.target.revision() ||
                           cache.source_revision != s.sketch.source.revision();
     if (cache.valid && !new_state && !canvases && same_picture(cache.drawn, s.view)) return;
-    // A new state alone redraws the picture at most 20 times a second: composing it costs 10-25 ms
-    // of the window's thread (more with a field overlay), and a fast small grid publishes a state
-    // every 20 ms, which would pull the window under 30 fps. Edits (canvas, options) redraw at once.
+    // A new state alone redraws the picture at most 20 times a second, and so that composing it
+    // takes at most a quarter of the window's thread: it costs 10-25 ms (a 512^2 picture whatever
+    // the grid), and a fast small grid publishes a state every 20 ms, which pulled the window under
+    // 30 fps (bubbles_heart_2d at 64^2: 28 fps). Edits (canvas, options) redraw at once.
     const double now = ImGui::GetTime();
-    if (cache.valid && !canvases && same_picture(cache.drawn, s.view) && now - cache.drawn_at < 0.05) return;
+    const double interval = std::max(0.05, 4 * cache.compose_s);
+    if (cache.valid && !canvases && same_picture(cache.drawn, s.view) && now - cache.drawn_at < interval) return;
     cache.drawn_at = now;
+    const auto t0 = std::chrono::steady_clock::now();
     static const cv::Mat none;
     const cv::Mat& tc = s.sketch.target_painted ? s.sketch.target.coverage() : none;
     const cv::Mat& sc = s.sketch.source_painted ? s.sketch.source.coverage() : none;
@@ -103,6 +107,7 @@ void refresh(GuiState& s, const Snapshot& snap, ViewCache& cache) {
     cache.source_revision = s.sketch.source.revision();
     cache.drawn = s.view;
     cache.valid = true;
+    cache.compose_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 // Left button: the brush (Shift or the eraser box: erase). The first stroke on a canvas starts

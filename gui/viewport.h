@@ -29,6 +29,7 @@ struct ViewCache {
     ViewOptions drawn;                  // the options the texture was made with
     bool valid = false;
     double drawn_at = 0;                // s (ImGui time) of the last redraw
+    double compose_s = 0;               // s the last redraw took
     std::vector<ValueSegment> segments; // the interface with J, for `serial`
     double jump_range = 0;              // Pa, the J colour bar's half range
     double field_range = 0;             // the field overlay's colour bar range

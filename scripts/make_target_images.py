@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Writes the target pictures of scenes/images/ (star.png, heart.png): anti-aliased 8-bit grey
 PNGs, white shape on black, drawn from closed polygons by exact horizontal coverage on 8 sub-rows
-per pixel. Standard library only (zlib), so they can be rebuilt anywhere:
+per pixel; and sketch_wave.png, a brush stroke as the GUI's sketch canvas paints it (a round
+anti-aliased brush swept along a wave, sim2d/sketch_canvas.cpp). Standard library only (zlib), so they can be rebuilt anywhere:
     python3 scripts/make_target_images.py
 The shapes are our own (provenance: this script); nothing is downloaded."""
 import math
@@ -54,6 +55,31 @@ def coverage(poly):
     return img
 
 
+def wave(n=160, x0=0.14, x1=0.86, amp=0.14, turns=1.25):
+    """A hand-drawn-looking wave: one stroke, so the liquid can reach all of it (docs/control.md)."""
+    return [(x0 + (x1 - x0) * k / n, 0.5 + amp * math.sin(2 * math.pi * turns * k / n)) for k in range(n + 1)]
+
+
+def brush(points, radius_px):
+    """The sketch canvas's brush: coverage max over capsules of clamp(r + 0.5 - distance, 0, 1)."""
+    img = [[0.0] * N for _ in range(N)]
+    pix = [(x * N, (1.0 - y) * N) for x, y in points]  # pixel coordinates, y down
+    for (ax, ay), (bx, by) in zip(pix, pix[1:]):
+        lo_x, hi_x = int(min(ax, bx) - radius_px - 1), int(max(ax, bx) + radius_px + 2)
+        lo_y, hi_y = int(min(ay, by) - radius_px - 1), int(max(ay, by) + radius_px + 2)
+        dx, dy = bx - ax, by - ay
+        ll = dx * dx + dy * dy
+        for row in range(max(0, lo_y), min(N, hi_y)):
+            for col in range(max(0, lo_x), min(N, hi_x)):
+                px, py = col + 0.5, row + 0.5
+                t = 0.0 if ll == 0 else max(0.0, min(1.0, ((px - ax) * dx + (py - ay) * dy) / ll))
+                d = math.hypot(px - ax - t * dx, py - ay - t * dy)
+                c = min(1.0, max(0.0, radius_px + 0.5 - d))
+                if c > img[row][col]:
+                    img[row][col] = c
+    return img
+
+
 def write_png(path, img):
     raw = b"".join(b"\x00" + bytes(min(255, max(0, round(255 * v))) for v in row) for row in img)
     def chunk(tag, data):
@@ -70,3 +96,5 @@ if __name__ == "__main__":
     for name, poly in (("star", star()), ("heart", heart())):
         write_png(os.path.join(out, name + ".png"), coverage(poly))
         print("wrote", os.path.join(out, name + ".png"))
+    write_png(os.path.join(out, "sketch_wave.png"), brush(wave(), 26))
+    print("wrote", os.path.join(out, "sketch_wave.png"))

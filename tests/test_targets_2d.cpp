@@ -58,6 +58,15 @@ TEST_CASE("targets 2D: star_2d, sharp tips and concave corners from a disk (IoU 
     CHECK(o.ke_end < 1e-3 * o.ke_peak);
 }
 
+TEST_CASE("targets 2D: sketch_2d, a disk flows into a painted brush stroke (IoU >= 0.9, at 128^2)") {
+    // The GUI's sketch canvas paints such strokes (scripts/make_target_images.py draws this one
+    // with the same brush); a saved sketch is read back as an image item with fit "fill".
+    const Outcome o = run_scene_file("sketch_2d", {"grid.res=[128,128]"});
+    CHECK(o.iou >= 0.90);
+    CHECK(o.ke_end < 1e-3 * o.ke_peak);
+    CHECK(std::abs(o.volume_error_pct) < 2);
+}
+
 TEST_CASE("targets 2D: star_gravity_2d, the star held under 9.81 m/s^2 with k from SPEC §3 (IoU >= 0.85)") {
     const Outcome o = run_scene_file("star_gravity_2d");
     CHECK(o.iou >= 0.85);
