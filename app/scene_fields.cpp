@@ -83,8 +83,7 @@ template <int D> ControlSetup<D> control_setup(const SceneConfig& scene) {
         s.controlled_volume = controlled_volume(s.liquid);
     } else if (c.match_volume == MatchVolume::Target) {
         try {
-            const Real level = level_for_volume(*s.target, s.controlled_volume);
-            for (Real& v : s.control_target->data) v -= level;
+            s.control_target = levelled_target(*s.target, s.controlled_volume);
         } catch (const std::invalid_argument&) {
             throw InputError(scene.file + ": key 'control.match_volume': \"target\" needs a target level that holds "
                                           "the source's volume, and no level of this target does in the domain; "
@@ -94,6 +93,15 @@ template <int D> ControlSetup<D> control_setup(const SceneConfig& scene) {
     return s;
 }
 
+template <int D> CellField<D> levelled_target(const CellField<D>& target, Real volume) {
+    const Real level = level_for_volume(target, volume);
+    CellField<D> shifted = target;
+    for (Real& v : shifted.data) v -= level;
+    return shifted;
+}
+
+template CellField<2> levelled_target<2>(const CellField<2>&, Real);
+template CellField<3> levelled_target<3>(const CellField<3>&, Real);
 template CellField<2> items_sdf<2>(const SceneConfig&, const std::vector<SceneItem<2>>&, const std::string&);
 template CellField<3> items_sdf<3>(const SceneConfig&, const std::vector<SceneItem<3>>&, const std::string&);
 template ControlSetup<2> control_setup<2>(const SceneConfig&);

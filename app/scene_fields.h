@@ -27,4 +27,8 @@ template <int D> struct ControlSetup {
 // mode, no enclosed air) or the target covers no cell.
 template <int D> ControlSetup<D> control_setup(const SceneConfig& scene);
 
+// match_volume "target" (SPEC §3): the target shifted to the level that encloses `volume`.
+// std::invalid_argument when no level of the field does.
+template <int D> CellField<D> levelled_target(const CellField<D>& target, Real volume);
+
 }  // namespace aq::app

@@ -166,8 +166,16 @@ void toolbar(GuiState& s, SimWorker& worker, const WorkerStatus& st, double fps)
 void update_painted_target(GuiState& s, SimWorker& worker, const Snapshot& snap) {
     SketchState& k = s.sketch;
     if (k.job.valid() && k.job.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
-        const std::optional<CellField<2>> sdf = k.job.get();
-        if (sdf) {
+        std::optional<CellField<2>> sdf;
+        try {
+            sdf = k.job.get();
+        } catch (const std::exception& e) {
+            s.say(std::string("the painted target: ") + e.what(), true);
+            return;
+        }
+        if (k.job_generation != k.generation || !k.target_painted) {
+            // The canvas was replaced or forgotten while this was computed.
+        } else if (sdf) {
             worker.set_target(*sdf);
             if (s.message_is_error && s.message.rfind("the painted target", 0) == 0) s.say("");
         } else {
@@ -180,9 +188,9 @@ void update_painted_target(GuiState& s, SimWorker& worker, const Snapshot& snap)
         return;
     const double t = now_s();
     if (k.stroke_active && t - k.last_sent < 0.1) return;
-    sim2d::SketchCanvas copy(k.target.width(), k.target.height());
-    copy.set_coverage(k.target.coverage().clone());
+    sim2d::SketchCanvas copy = k.target;  // owns its pixels: strokes go on while it is computed
     const GridShape<2> grid = snap.phi.shape;
+    k.job_generation = k.generation;
     k.job = std::async(std::launch::async, [copy = std::move(copy), grid]() { return copy.sdf(grid); });
     k.sent_revision = k.target.revision();
     k.last_sent = t;
@@ -198,9 +206,7 @@ const char* panel_titles() {
 app::SceneConfig initial_scene(const GuiOptions& o) {
     app::SceneConfig scene = o.scene_path.empty() ? app::load_scene_text(app::k_demo_scene_2d, app::k_demo_name_2d)
                                                   : app::load_scene(o.scene_path);
-    if (scene.dim != 2)
-        throw app::InputError((o.scene_path.empty() ? std::string("the scene") : o.scene_path) +
-                              ": the GUI shows 2D scenes so far (\"dim\": 2); run 3D scenes with `aquaform run`");
+    require_2d(scene, o.scene_path.empty() ? std::string("the scene") : o.scene_path);
     return scene;
 }
 
@@ -310,7 +316,8 @@ int run_gui(const GuiOptions& o) {
             if (st.error_serial != seen_error) {
                 seen_error = st.error_serial;
                 s.say(st.error, true);
-                s.awaiting_build = false;
+                if (st.error.rfind("Reset failed", 0) == 0 || st.error.rfind("the scene did not build", 0) == 0)
+                    s.awaiting_build = false;  // the build this Reset asked for failed
             }
             if (st.session != seen_session) {
                 seen_session = st.session;
@@ -321,7 +328,7 @@ int run_gui(const GuiOptions& o) {
                 }
                 // A Reset built the painted target into the scene; a job still computing it for
                 // the old grid is dropped by the worker (its grid does not match).
-                s.sketch.sent_revision = s.sketch.target.revision();
+                s.sketch.sent_revision = s.sketch.reset_revision;  // strokes after the Reset go live
                 if (s.exports.running && s.exports.window) worker.hold_for_window(s.exports.every);
             }
             if (s.reload_requested) {
@@ -340,6 +347,7 @@ int run_gui(const GuiOptions& o) {
             if (s.reset_requested) {
                 s.reset_requested = false;
                 try {
+                    s.sketch.reset_revision = s.sketch.target.revision();
                     worker.load(scene_with_sketches(s, work_dir, "sketch"));
                     s.awaiting_build = true;  // needs_reset clears once it has built
                     s.say("building the simulation ...");
@@ -385,7 +393,9 @@ int run_gui(const GuiOptions& o) {
             ImGui::SetNextWindowSize(ImVec2(k_width - k_side, k_height));
             ImGui::Begin("view", nullptr, fixed | ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoScrollbar);
             toolbar(s, worker, st, fps);
-            draw_viewport(s, snap, view);
+            // A capture follows (a screenshot, a window frame): draw this very state.
+            const bool exact = shooting || (s.exports.running && s.exports.window && worker.frame_awaiting_capture() > 0);
+            draw_viewport(s, snap, view, exact);
             ImGui::End();
 
             ImGui::Render();
@@ -416,10 +426,11 @@ int run_gui(const GuiOptions& o) {
                 worker.window_captured(awaiting);
             }
             // Screenshot mode: the frame asked for has landed and is drawn, or the run failed.
-            if (shooting && !st.loading && st.has_session) {
-                if (!st.error.empty() && !st.playing) {
+            if (shooting && !st.loading) {
+                // A scene that did not build is bad input (2); a run that failed, 1.
+                if (!st.error.empty() && (!st.has_session || !st.playing)) {
                     std::fprintf(stderr, "aquaform: error: %s\n", st.error.c_str());
-                    code = 1;
+                    code = st.has_session ? 1 : 2;
                     break;
                 }
                 const int want = std::min(o.frames, st.n_frames);

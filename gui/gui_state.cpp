@@ -52,7 +52,13 @@ void fit_canvases(GuiState& s) {
     s.sketch.target = sim2d::SketchCanvas(w, h);
     s.sketch.source = sim2d::SketchCanvas(w, h);
     s.sketch.target_painted = s.sketch.source_painted = false;
-    s.sketch.sent_revision = s.sketch.target.revision();
+    s.sketch.sent_revision = s.sketch.reset_revision = s.sketch.target.revision();
+    ++s.sketch.generation;
+}
+
+void require_2d(const app::SceneConfig& scene, const std::string& origin) {
+    if (scene.dim != 2)
+        throw app::InputError(origin + ": the GUI shows 2D scenes so far (\"dim\": 2); run 3D scenes with `aquaform run`");
 }
 
 }  // namespace aq::gui

@@ -28,6 +28,9 @@ struct SketchState {
     unsigned sent_revision = 0;        // the target canvas revision the worker has
     double last_sent = 0;              // s, wall clock of the last SDF job
     std::future<std::optional<CellField<2>>> job;  // the target SDF being computed
+    unsigned generation = 0;           // increases when the canvases are replaced or forgotten
+    unsigned job_generation = 0;       // the generation `job` was started for (older results are dropped)
+    unsigned reset_revision = 0;       // the target canvas revision the last Reset built in
     bool stroke_active = false;
     Vec<2> last_point = Vec<2>::Zero(); // canvas pixels of the previous mouse sample
 };
@@ -65,7 +68,6 @@ struct GuiState {
     bool reset_requested = false;      // panels ask; the main loop acts (R, the Reset button)
     bool awaiting_build = false;       // a Reset was sent; needs_reset clears once it has built
     bool reload_requested = false;
-    bool quit_requested = false;
 
     void say(const std::string& text, bool error = false) {
         message = text;
@@ -83,5 +85,8 @@ app::SceneConfig scene_with_sketches(const GuiState& s, const std::string& dir, 
 
 // New empty canvases with the domain's aspect, about 512 pixels along the longer side.
 void fit_canvases(GuiState& s);
+
+// The GUI shows 2D scenes so far: InputError naming `origin` otherwise.
+void require_2d(const app::SceneConfig& scene, const std::string& origin);
 
 }  // namespace aq::gui

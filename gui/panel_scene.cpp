@@ -42,8 +42,7 @@ namespace {
 void open_scene(GuiState& s, const std::string& path) {
     try {
         app::SceneConfig scene = app::load_scene(path);
-        if (scene.dim != 2)
-            throw app::InputError(path + ": the GUI shows 2D scenes so far (\"dim\": 2); run 3D scenes with `aquaform run`");
+        require_2d(scene, path);
         s.scene = scene;
         s.scene_path = s.loaded_path = path;
         fit_canvases(s);
@@ -88,8 +87,11 @@ void scene_panel(PanelContext& ctx) {
     section("grid");
     int n = s.scene.res[0];
     if (int_slider("resolution", n, 16, 512, "cells along x (y follows the domain's aspect); applies at Reset")) {
+        // Cells stay square (the parser requires it): the height is rounded to whole cells.
+        const double h = s.scene.size[0] / n;
         s.scene.res[0] = n;
-        s.scene.res[1] = std::max(1, int(std::lround(n * s.scene.size[1] / s.scene.size[0])));
+        s.scene.res[1] = std::max(1, int(std::lround(s.scene.size[1] / h)));
+        s.scene.size[1] = s.scene.res[1] * h;
         s.needs_reset = true;
     }
     ImGui::Text("%d x %d cells, h = %.4g m, domain %.3g x %.3g m", s.scene.res[0], s.scene.res[1],

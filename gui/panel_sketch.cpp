@@ -56,6 +56,7 @@ void sketch_panel(PanelContext& ctx) {
         if (ImGui::Button("Use scene's")) {
             if (b == Brush::Target) {
                 k.target_painted = false;
+                ++k.generation;  // a target still being computed from the painting is dropped
                 s.reset_requested = true;
             } else {
                 k.source_painted = false;

@@ -1,8 +1,9 @@
 // SimWorker: the simulation thread behind the window (gui/sim_worker.h).
 #include "sim_worker.h"
 
+#include "air_pockets.h"
 #include "level_set.h"
-#include "volume_match.h"
+#include "scene_fields.h"
 
 #include <chrono>
 #include <filesystem>
@@ -24,7 +25,7 @@ constexpr double k_publish_interval = 0.02;  // s: the window redraws at most ab
 
 }  // namespace
 
-SimWorker::SimWorker(int threads) : threads_(threads), thread_([this] { run(); }) {}
+SimWorker::SimWorker(int threads) : threads_(threads) { thread_ = std::thread([this] { run(); }); }
 
 SimWorker::~SimWorker() {
     {
@@ -57,7 +58,7 @@ void SimWorker::play(bool on) {
 void SimWorker::toggle_play() {
     {
         std::lock_guard<std::mutex> lock(mutex_);
-        playing_ = !playing_;
+        playing_ = !playing_ && !status_.finished;  // a finished run has nothing to play
     }
     wake_.notify_all();
 }
@@ -158,19 +159,26 @@ bool SimWorker::build(const app::SceneConfig& scene) {
         session_ = std::move(session);
     } catch (const std::exception& e) {
         std::lock_guard<std::mutex> lock(mutex_);
-        fail(std::string("Reset failed, the simulation is unchanged: ") + e.what());
+        fail(std::string(status_.has_session ? "Reset failed, the simulation is unchanged: "
+                                             : "the scene did not build: ") + e.what());
         status_.loading = false;
         return false;
     }
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        history_.clear();
+        status_.error.clear();
+        status_.step_ms = 0;
+        ++status_.session;
+        awaiting_capture_ = 0;
+        status_.clean_frames_written = 0;
+    }
+    // The first snapshot lands before `loading` clears, so that a caller that waited for the
+    // load finds one.
+    publish(true);
     std::lock_guard<std::mutex> lock(mutex_);
-    history_.clear();
-    status_.error.clear();
     status_.loading = false;
-    status_.step_ms = 0;
     status_.has_session = true;
-    ++status_.session;
-    awaiting_capture_ = 0;
-    status_.clean_frames_written = 0;
     return true;
 }
 
@@ -260,7 +268,7 @@ void SimWorker::run() {
             last_speed = speed;
         }
         if (load) {
-            if (build(*load)) publish(true);
+            if (build(*load)) was_playing = false;  // the real-time clock starts again with the new session
             continue;  // commands of the old session die with it
         }
         if (!session_) continue;
@@ -270,18 +278,23 @@ void SimWorker::run() {
             const FluidModel model = solver.params().fluid.model;
             solver.params().fluid = live->fluid;
             solver.params().fluid.model = model;
+            // match_volume is applied once, at set-up; the phase decides what the target was
+            // levelled for. Both need a new Session.
             const MatchVolume match = solver.params().control.match_volume;
+            const ControlPhase phase = solver.params().control.phase;
             solver.params().control = live->control;
-            solver.params().control.match_volume = match;  // applied once, at set-up
+            solver.params().control.match_volume = match;
+            solver.params().control.phase = phase;
         }
         // A target computed for the grid of an earlier session (a Reset changed the resolution
         // while it was being computed) is dropped; the window computes it again for this grid.
         if (target && target->shape.res != solver.grid().res) target.reset();
         if (target) {
             try {
-                const Real level = level_for_volume(*target, liquid_volume(solver.phi()));
-                CellField<2> levelled = *target;
-                for (Real& v : levelled.data) v -= level;
+                // The controlled phase's volume now: the liquid, or in bubble mode the enclosed air.
+                const Real volume = solver.bubble_mode() ? liquid_volume(pocket_field(solver.phi(), solver.pockets()))
+                                                         : liquid_volume(solver.phi());
+                const CellField<2> levelled = app::levelled_target(*target, volume);
                 // The metrics measure the shape the liquid can fill, the one the view outlines.
                 solver.set_target(levelled);
                 solver.set_control_target(levelled);
@@ -316,7 +329,8 @@ void SimWorker::run() {
         int every = 1;
         {
             std::lock_guard<std::mutex> lock(mutex_);
-            if (session_->metrics().size() > history_.size()) history_.push_back(session_->metrics().back());
+            const std::vector<StepMetrics>& all = session_->metrics();
+            history_.insert(history_.end(), all.begin() + std::ptrdiff_t(history_.size()), all.end());
             status_.step_ms = ms;
             dir = export_dir_;
             every = export_every_;
@@ -326,6 +340,14 @@ void SimWorker::run() {
             continue;
         }
         const int frame = session_->frame();
+        if (!dir.empty() && !session_->scene().output.frames) {
+            std::lock_guard<std::mutex> lock(mutex_);
+            fail("export stopped: this scene has output.frames off, so there are no clean frames to write "
+                 "(tick window, or set output.frames in the scene)");
+            export_dir_.clear();
+            status_.clean_export_dir.clear();
+            dir.clear();
+        }
         if (!dir.empty() && frame % every == 0) {
             try {
                 std::filesystem::create_directories(dir + "/frames");

@@ -97,7 +97,6 @@ private:
     int threads_;
     mutable std::mutex mutex_;
     std::condition_variable wake_;
-    std::thread thread_;
     bool quit_ = false;
 
     // Commands (under mutex_).
@@ -119,6 +118,7 @@ private:
     WorkerStatus status_;
     std::vector<StepMetrics> history_;
     double last_publish_ = 0;
+    std::thread thread_;                    // last: it starts in the constructor and reads the members above
 };
 
 }  // namespace aq::gui

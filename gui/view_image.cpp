@@ -47,26 +47,30 @@ std::array<unsigned char, 3> sequential_colour(double v, double range) {
     return w < 0.5 ? lerp(dark, mid, 2 * w) : lerp(mid, light, 2 * w - 1);
 }
 
+double robust_max(std::vector<double> v) {
+    if (v.empty()) return 0;
+    const size_t k = size_t(0.99 * double(v.size() - 1));
+    std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(k), v.end());
+    return v[k];
+}
+
 double overlay_range(const Snapshot& s, FieldOverlay field) {
     std::vector<double> mags;
     const GridShape<2>& g = s.phi.shape;
-    const bool free_surface_pressure = field == FieldOverlay::Pressure;
     for (Index i = 0; i < g.n_cells(); ++i) {
+        const size_t k = size_t(i);
         switch (field) {
-        case FieldOverlay::Pressure:
-            if (!free_surface_pressure || s.pressure.data[size_t(i)] != 0) mags.push_back(std::abs(s.pressure.data[size_t(i)]));
+        case FieldOverlay::Pressure:  // where compose_view shows it
+            if (s.phi.data[k] < 0 || s.pressure.data[k] != 0) mags.push_back(std::abs(s.pressure.data[k]));
             break;
         case FieldOverlay::TargetSdf:
-            if (s.target) mags.push_back(std::abs(s.target->data[size_t(i)]));
+            if (s.target) mags.push_back(std::abs(s.target->data[k]));
             break;
-        case FieldOverlay::Speed: mags.push_back(s.velocity[size_t(i)].norm()); break;
+        case FieldOverlay::Speed: mags.push_back(s.velocity[k].norm()); break;
         case FieldOverlay::None: break;
         }
     }
-    if (mags.empty()) return 0;
-    const size_t k = size_t(0.99 * double(mags.size() - 1));
-    std::nth_element(mags.begin(), mags.begin() + std::ptrdiff_t(k), mags.end());
-    return mags[k];
+    return robust_max(std::move(mags));
 }
 
 cv::Mat compose_view(const Snapshot& s, const ViewOptions& o, const cv::Mat& target_canvas, const cv::Mat& source_canvas) {

@@ -35,6 +35,8 @@ cv::Mat compose_view(const Snapshot& s, const ViewOptions& o, const cv::Mat& tar
 // The range the field overlay's colour map spans (symmetric for pressure): a robust maximum
 // (the 99th percentile of |value|) so that one spike does not wash the picture out.
 double overlay_range(const Snapshot& s, FieldOverlay field);
+// The 99th percentile of the values (0 for none): the colour bars' and the arrows' scale.
+double robust_max(std::vector<double> values);
 
 // The zero level of phi as marching-squares segments between cell centres (metres), each with
 // `value` interpolated at its midpoint: the J overlay. Total length approximates the perimeter.

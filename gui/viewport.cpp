@@ -47,13 +47,6 @@ namespace {
 
 ImU32 colour_u32(const std::array<unsigned char, 3>& c, int alpha = 255) { return IM_COL32(c[0], c[1], c[2], alpha); }
 
-double robust_max(std::vector<double> v) {
-    if (v.empty()) return 0;
-    const size_t k = size_t(0.99 * double(v.size() - 1));
-    std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(k), v.end());
-    return v[k];
-}
-
 bool same_picture(const ViewOptions& a, const ViewOptions& b) {
     return a.field == b.field && a.target_outline == b.target_outline && a.particles == b.particles;
 }
@@ -77,7 +70,7 @@ void colour_bar(ImDrawList* dl, ImVec2 at, const char* label, double range, Map 
     dl->AddText(ImVec2(at.x + 2, at.y + h + 1), IM_COL32(20, 20, 20, 255), text);
 }
 
-void refresh(GuiState& s, const Snapshot& snap, ViewCache& cache) {
+void refresh(GuiState& s, const Snapshot& snap, ViewCache& cache, bool exact) {
     const bool new_state = cache.serial != snap.serial;
     const bool canvases = cache.target_revision != s.sketch.target.revision() ||
                           cache.source_revision != s.sketch.source.revision();
@@ -88,7 +81,7 @@ void refresh(GuiState& s, const Snapshot& snap, ViewCache& cache) {
     // 30 fps (bubbles_heart_2d at 64^2: 28 fps). Edits (canvas, options) redraw at once.
     const double now = ImGui::GetTime();
     const double interval = std::max(0.05, 4 * cache.compose_s);
-    if (cache.valid && !canvases && same_picture(cache.drawn, s.view) && now - cache.drawn_at < interval) return;
+    if (!exact && cache.valid && !canvases && same_picture(cache.drawn, s.view) && now - cache.drawn_at < interval) return;
     cache.drawn_at = now;
     const auto t0 = std::chrono::steady_clock::now();
     static const cv::Mat none;
@@ -140,12 +133,14 @@ void paint(GuiState& s, const Snapshot& snap, const Vec<2>& x, bool pressed) {
 
 }  // namespace
 
-void draw_viewport(GuiState& s, const Snapshot& snap, ViewCache& cache) {
+void draw_viewport(GuiState& s, const Snapshot& snap, ViewCache& cache, bool exact) {
     if (snap.serial == 0) {
-        ImGui::TextUnformatted("building the simulation ...");
+        ImGui::TextUnformatted(s.message_is_error ? "no simulation: the scene did not build (see the message above); "
+                                                    "fix it in the Scene tab or Open another scene"
+                                                  : "building the simulation ...");
         return;
     }
-    refresh(s, snap, cache);
+    refresh(s, snap, cache, exact);
     ViewOptions& v = s.view;
     const ImVec2 origin = ImGui::GetCursorScreenPos();
     const ImVec2 avail = ImGui::GetContentRegionAvail();

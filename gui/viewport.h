@@ -35,8 +35,10 @@ struct ViewCache {
     double field_range = 0;             // the field overlay's colour bar range
 };
 
-// Draws the view into the rest of the current ImGui window and handles its mouse input.
-void draw_viewport(GuiState& s, const Snapshot& snap, ViewCache& cache);
+// Draws the view into the rest of the current ImGui window and handles its mouse input. exact:
+// the picture must show this very snapshot (a capture follows), not the last one the redraw
+// budget allowed.
+void draw_viewport(GuiState& s, const Snapshot& snap, ViewCache& cache, bool exact);
 
 // The initial coverage of a canvas painted over an existing shape: clamp(0.5 - phi / pixel) at the
 // canvas pixel centres, so painting adds to (or erases from) the scene's target.

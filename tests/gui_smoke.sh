@@ -14,6 +14,22 @@ echo "no display: exit $code: $msg"
 [ "$code" -eq 2 ] || { echo "FAIL: expected exit 2 without a display"; exit 1; }
 grep -q "aquaform demo" <<<"$msg" || { echo "FAIL: the message should point to aquaform demo"; exit 1; }
 
-xvfb-run -a -s "-screen 0 1280x800x24" "$aq" gui --screenshot "$out/early.png" --frames 1
-xvfb-run -a -s "-screen 0 1280x800x24" "$aq" gui --screenshot "$out/late.png" --frames 12
+run_gui() { timeout 300 xvfb-run -a -s "-screen 0 1280x800x24" "$aq" gui "$@"; }
+
+# A scene that parses but does not build (its source lies outside the domain): the screenshot run
+# must end with exit 2 and say why, not wait for a simulation that never comes.
+cat > "$out/no_liquid.json" <<'JSON'
+{ "dim": 2, "grid": { "res": [32, 32] }, "source": { "sphere": { "center": [5, 5], "radius": 0.1 } } }
+JSON
+set +e
+msg=$(run_gui "$out/no_liquid.json" --screenshot "$out/never.png" --frames 2 2>&1)
+code=$?
+set -e
+echo "scene that does not build: exit $code: $msg"
+[ "$code" -eq 2 ] || { echo "FAIL: expected exit 2 for a scene that does not build"; exit 1; }
+grep -q "source" <<<"$msg" || { echo "FAIL: the message should name the source"; exit 1; }
+[ ! -e "$out/never.png" ] || { echo "FAIL: no screenshot should be written"; exit 1; }
+
+run_gui --screenshot "$out/early.png" --frames 1
+run_gui --screenshot "$out/late.png" --frames 12
 "$check" "$out/early.png" "$out/late.png"

@@ -66,6 +66,9 @@ TEST_CASE("gui worker: a new simulation is paused; Step advances one frame; Play
     w.load(drop_scene(true));
     WorkerStatus s = wait_for(w, [](const WorkerStatus& x) { return x.has_session && !x.loading; });
     REQUIRE(s.has_session);
+    Snapshot first;
+    CHECK(w.snapshot(first));  // a finished load has published its first state
+    CHECK(first.frame == 0);
     CHECK(s.error.empty());
     CHECK(!s.playing);
     CHECK(s.frame == 0);
@@ -91,9 +94,9 @@ TEST_CASE("gui worker: a new simulation is paused; Step advances one frame; Play
     CHECK(snap.target.has_value());
     CHECK(snap.control_active);
     std::vector<StepMetrics> m;
-    const size_t n = w.metrics_since(0, m);
-    CHECK(n == m.size());
-    CHECK(!m.empty());
+    w.metrics_since(0, m);
+    CHECK(m.size() == size_t(snap.steps));  // every step's metrics, in order
+    for (size_t i = 0; i < m.size(); ++i) CHECK(m[i].step == Index(i + 1));
     CHECK(!w.snapshot(snap));  // nothing newer
 }
 
