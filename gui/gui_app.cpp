@@ -144,6 +144,9 @@ void toolbar(GuiState& s, SimWorker& worker, const WorkerStatus& st, double fps)
     ImGui::SameLine();
     if (ImGui::Button("Fit")) s.view.zoom = 1, s.view.pan_x = s.view.pan_y = 0;
     tip("Zoom and pan back to the whole domain (wheel zooms, right or middle drag pans)");
+    // Two lines are kept for the message, so that the picture does not jump when one wraps.
+    ImGui::BeginChild("message", ImVec2(0, 2 * ImGui::GetTextLineHeightWithSpacing()), false,
+                      ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoBackground);
     if (s.needs_reset) {
         ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(0.95f, 0.65f, 0.2f, 1));
         ImGui::TextUnformatted("Some edits apply at Reset:");
@@ -159,6 +162,7 @@ void toolbar(GuiState& s, SimWorker& worker, const WorkerStatus& st, double fps)
     } else {
         ImGui::TextDisabled("Space play/pause, S step, R reset; paint in the Sketch tab");
     }
+    ImGui::EndChild();
 }
 
 // The painted target's SDF is computed off the window's thread (a 512^2 canvas on a 256^2 grid
@@ -442,15 +446,22 @@ int run_gui(const GuiOptions& o) {
                         code = 3;
                         break;
                     }
-                    const double sim_s = now_s() - sim_start;
-                    std::printf("aquaform gui: %s after %d frames; %d window frames in %.1f s while simulating: %.1f fps "
-                                "(slowest second %.1f fps, %.1f ms of work a frame); %lld steps, %.1f ms a step of wall time\n",
-                                o.screenshot.c_str(), snap.frame, stats.frames, stats.seconds,
-                                stats.seconds > 0 ? stats.frames / stats.seconds : 0.0,
-                                stats.worst_second < 1e8 ? stats.worst_second : stats.frames / std::max(stats.seconds, 1e-9),
-                                stats.frames ? 1000 * stats.work / stats.frames : 0.0,
-                                static_cast<long long>(snap.steps - std::max<Index>(steps_at_start, 0)),
-                                snap.steps > steps_at_start ? 1000 * sim_s / double(snap.steps - steps_at_start) : 0.0);
+                    if (steps_at_start < 0) {  // the run ended before a window frame was counted
+                        std::printf("aquaform gui: %s after %d frames (the run ended before the window drew a frame "
+                                    "while simulating: no frame rate to report)\n",
+                                    o.screenshot.c_str(), snap.frame);
+                    } else {
+                        const double sim_s = now_s() - sim_start;
+                        const double fps_mean = stats.seconds > 0 ? stats.frames / stats.seconds : 0.0;
+                        const Index steps = snap.steps - steps_at_start;
+                        std::printf("aquaform gui: %s after %d frames; %d window frames in %.1f s while simulating: "
+                                    "%.1f fps (slowest whole second %.1f fps, %.1f ms of work a frame); %lld steps, "
+                                    "%.1f ms a step of wall time\n",
+                                    o.screenshot.c_str(), snap.frame, stats.frames, stats.seconds, fps_mean,
+                                    stats.worst_second < 1e8 ? stats.worst_second : fps_mean,
+                                    stats.frames ? 1000 * stats.work / stats.frames : 0.0, static_cast<long long>(steps),
+                                    steps > 0 ? 1000 * sim_s / double(steps) : 0.0);
+                    }
                     break;
                 }
             }
