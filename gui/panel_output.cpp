@@ -78,30 +78,31 @@ void plots_panel(PanelContext& ctx) {
         return v;
     };
     ImGui::PushID("plots");
-    ImGui::PushID(0);
     std::vector<float> iou = pick([](const StepMetrics& m) { return m.iou_target; });
     if (!iou.empty() && std::isnan(iou.back())) iou.clear();  // no target: "IoU: -"
     for (float& x : iou)
         if (std::isnan(x)) x = 0;  // steps before a target was painted
-    line_plot("IoU", iou, "%s %.4f",
-              "Intersection over union of the liquid (or the bubbles' air) with the target (SPEC §9)");
-    ImGui::PopID();
-    ImGui::PushID(1);
-    line_plot("volume error", pick([](const StepMetrics& m) { return m.volume_error_pct; }), "%s %.3f %%",
-              "Liquid volume relative to the start, per cent");
-    ImGui::PopID();
-    ImGui::PushID(2);
-    line_plot("kinetic energy", pick([](const StepMetrics& m) { return m.kinetic_energy; }), "%s %.3g J",
-              "sum 1/2 rho |u|^2 h^2 (J per metre of depth)");
-    ImGui::PopID();
-    ImGui::PushID(3);
-    line_plot("CG iterations", pick([](const StepMetrics& m) { return m.cg_iters; }), "%s %.0f",
-              "Iterations of the pressure solve(s) of a step");
-    ImGui::PopID();
-    ImGui::PushID(4);
-    line_plot("max divergence", pick([](const StepMetrics& m) { return m.max_div; }), "%s %.2g 1/s",
-              "Largest |div u| over the pressure unknowns after the projection");
-    ImGui::PopID();
+    const struct {
+        const char* label;
+        std::vector<float> values;
+        const char* format;
+        const char* tip;
+    } lines[] = {
+        {"IoU", std::move(iou), "%s %.4f", "Intersection over union of the liquid (or the bubbles' air) with the target (SPEC §9)"},
+        {"volume error", pick([](const StepMetrics& m) { return m.volume_error_pct; }), "%s %.3f %%",
+         "Liquid volume relative to the start, per cent"},
+        {"kinetic energy", pick([](const StepMetrics& m) { return m.kinetic_energy; }), "%s %.3g J",
+         "sum 1/2 rho |u|^2 h^2 (J per metre of depth)"},
+        {"CG iterations", pick([](const StepMetrics& m) { return m.cg_iters; }), "%s %.0f",
+         "Iterations of the pressure solve(s) of a step"},
+        {"max divergence", pick([](const StepMetrics& m) { return m.max_div; }), "%s %.2g 1/s",
+         "Largest |div u| over the pressure unknowns after the projection"},
+    };
+    for (const auto& l : lines) {
+        ImGui::PushID(l.label);
+        line_plot(l.label, l.values, l.format, l.tip);
+        ImGui::PopID();
+    }
     multi_plot("step time",
                {{"advect", pick([](const StepMetrics& m) { return m.ms_advect; }), IM_COL32(110, 190, 255, 255)},
                 {"reinit", pick([](const StepMetrics& m) { return m.ms_reinit; }), IM_COL32(120, 220, 120, 255)},

@@ -191,7 +191,6 @@ void SimWorker::publish(bool force) {
     const LiquidSolver<2>& s = session_->solver();
     const GridShape<2>& g = s.grid();
     Snapshot snap;
-    snap.scene_name = session_->scene().name;
     snap.phi = s.phi();
     snap.pressure = s.pressure();
     snap.jump = s.interface_jump();
@@ -220,7 +219,6 @@ void SimWorker::publish(bool force) {
     snap.gravity_note = app::gravity_note(*session_);
 
     std::lock_guard<std::mutex> lock(mutex_);
-    snap.session = status_.session;
     snap.serial = snapshot_.serial + 1;
     snapshot_ = std::move(snap);
     status_.frame = snapshot_.frame;

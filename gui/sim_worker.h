@@ -19,8 +19,6 @@ namespace aq::gui {
 // What the viewport draws, copied from the solver after a step.
 struct Snapshot {
     unsigned serial = 0;                    // increases with every copy; 0: nothing yet
-    unsigned session = 0;                   // which load it belongs to
-    std::string scene_name;
     CellField<2> phi, pressure, jump;       // m, Pa, Pa (jump: SPEC §2's J at the interface cells)
     std::optional<CellField<2>> target;     // what the control aims at (the levelled target)
     std::vector<Vec<2>> velocity;           // m/s at the cell centres

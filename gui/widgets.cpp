@@ -21,12 +21,6 @@ void section(const char* title) {
     ImGui::Separator();
 }
 
-void help_marker(const char* text) {
-    ImGui::SameLine();
-    ImGui::TextDisabled("(?)");
-    tip(text);
-}
-
 bool real_slider(const char* label, double& v, double lo, double hi, const char* tip_text, bool log, const char* format) {
     // A scene may hold a value beyond the usual range (sigma 24.5 in the rising-bubble benchmark):
     // the range grows to hold it rather than clamp it at the first drag.

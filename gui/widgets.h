@@ -25,7 +25,5 @@ bool vec2_input(const char* label, double* xy, const char* tip);
 void section(const char* title);
 // The tooltip of the last item.
 void tip(const char* text);
-// A small "(?)" that shows text when hovered.
-void help_marker(const char* text);
 
 }  // namespace aq::gui

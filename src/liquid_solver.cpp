@@ -156,7 +156,7 @@ template <int D> StepMetrics LiquidSolver<D>::step(Real dt) {
             air = pockets();
             band = jump_band(air);
         }
-        const bool jump = control_active() && params_.control.method == ControlMethod::Jump;
+        const bool jump = jump_control_active();
         if (control_active()) apply_control_forces(dt, bubbles ? &air : nullptr);  // the baselines and the damping
         CellField<D> J;
         if (jump) {
@@ -226,9 +226,12 @@ template <int D> bool LiquidSolver<D>::use_air_particles() const { return params
 // The jump control needs them too: J = k phiT is constant along a surface at rest on the target
 // only when phi is a distance there as phiT is (a drop in a concentric target moved at 2e-3 m/s
 // under a 500 Pa jump with the first-order distances, 2e-5 m/s with these; tests/test_control.cpp).
+template <int D> bool LiquidSolver<D>::jump_control_active() const {
+    return control_active() && params_.control.method == ControlMethod::Jump;
+}
+
 template <int D> bool LiquidSolver<D>::high_order_reinit() const {
-    const bool jump = control_active() && params_.control.method == ControlMethod::Jump;
-    return params_.level_set.high_order || jump ||
+    return params_.level_set.high_order || jump_control_active() ||
            (params_.fluid.sigma > 0 && params_.fluid.model != FluidModel::Kinematic);
 }
 
@@ -283,7 +286,7 @@ template <int D> std::vector<char> LiquidSolver<D>::jump_band(const std::vector<
 
 template <int D> CellField<D> LiquidSolver<D>::interface_jump() const {
     CellField<D> J(grid_, 0);
-    if (control_active() && params_.control.method == ControlMethod::Jump) {
+    if (jump_control_active()) {
         if (bubble_mode()) {
             const std::vector<char> band = jump_band(pockets());
             control_jump(J, &band);

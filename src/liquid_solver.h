@@ -75,6 +75,7 @@ private:
     std::vector<char> jump_band(const std::vector<char>& air) const;
     Real air_density() const;
     bool high_order_reinit() const;
+    bool jump_control_active() const;  // a control acts and it is the jump method
     void project(Real dt, const CellField<D>* J, StepMetrics& m);
     void extrapolate_velocity();
     void enforce_walls();
