@@ -8,6 +8,7 @@ add_library(aquaform_app STATIC
   output.cpp
   sdf_command.cpp
   compare_command.cpp
+  bench_command.cpp
   metrics_reader.cpp
   demo_pictures.cpp
 )

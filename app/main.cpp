@@ -1,4 +1,5 @@
 // The `aquaform` executable: the subcommands of INTERFACE.md "Commands" (CLI11 lives in this file only).
+#include "bench_command.h"
 #include "compare_command.h"
 #include "demo_pictures.h"
 #include "demo_scene.h"
@@ -115,6 +116,15 @@ int main(int argc, char** argv) {
     demo->add_option("--out", demo_out, "Output folder (default: out/<demo name>)");
     demo->add_option("--dim", demo_dim, "2 or 3")->check(CLI::IsMember({2, 3}));
 
+    CLI::App* bench = app.add_subcommand("bench", "Benchmark: ms per step by phase, the pressure solve beside MIC(0)-PCG and "
+                                                  "Eigen IC-CG, memory bandwidth (docs/performance.md)");
+    BenchOptions bench_opts;
+    int bench_threads = 0;
+    bench->add_flag("--quick", bench_opts.quick, "The small cases only (256^2, 64^3), in well under a minute");
+    bench->add_option("--json", bench_opts.json, "Also write the results as JSON (INTERFACE.md \"Benchmark output\")");
+    bench->add_option("--cases", bench_opts.only, "Comma-separated case names to run (default: all, or the quick ones)");
+    bench->add_option("--threads", bench_threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 4096));
+
     CLI::App* gui = app.add_subcommand("gui", "The GUI: a 1280x800 window with the sketch canvas, panels and live plots");
     std::string gui_scene, screenshot;
     int gui_frames = 10, gui_threads = 1;
@@ -153,6 +163,10 @@ int main(int argc, char** argv) {
         if (*compare) {
             set_threads(threads);
             return run_compare(cmp);
+        }
+        if (*bench) {
+            set_threads(bench_threads);
+            return run_bench(bench_opts);
         }
         if (*sdf) {
             if (*thr) sdf_opts.threshold = sdf_threshold;

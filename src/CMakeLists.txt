@@ -9,6 +9,8 @@ add_library(aquaform_core STATIC
   extrapolate.cpp
   poisson.cpp
   pcg.cpp
+  multigrid.cpp
+  deflation.cpp
   kinematic.cpp
   particle_level_set.cpp
   viscosity.cpp

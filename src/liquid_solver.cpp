@@ -37,7 +37,7 @@ template <int D> Real max_face_speed(const FaceField<D>& u) {
 
 template <int D>
 LiquidSolver<D>::LiquidSolver(const GridShape<D>& grid, const SolverParams<D>& params)
-    : grid_(grid), params_(params), phi_(grid, grid.h), u_(grid), p_(grid), particles_(params.particles) {}
+    : grid_(grid), params_(params), phi_(grid, grid.h), u_(grid), p_(grid), particles_(params.particles), pcg_(params.pressure.solver) {}
 
 template <int D> void LiquidSolver<D>::set_liquid(const CellField<D>& phi) {
     phi_ = phi;

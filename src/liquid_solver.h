@@ -56,6 +56,8 @@ public:
     // control's (jump method) plus sigma kappa, at the cells next to the interface, 0 elsewhere.
     // For viewers: it is what the next step would use before advection moves phi.
     CellField<D> interface_jump() const;
+    // The last step's pressure system, assembled (for the benchmark's side-by-side solves).
+    const PoissonSystem<D>& pressure_system() const { return system_; }
     Real time() const { return t_; }
     Index steps() const { return n_steps_; }
     Real initial_volume() const { return volume0_; }

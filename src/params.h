@@ -26,7 +26,10 @@ template <int D> struct FluidParams {
     Real period = 1;                 // s, kinematic model: T of SPEC §10
 };
 
+enum class PressureSolver { Multigrid, Mic0 };   // CG's preconditioner (docs/performance.md)
+
 struct PressureParams {
+    PressureSolver solver = PressureSolver::Multigrid;
     Real tol = 1e-6;                 // stop when ||r||_inf <= tol ||b||_inf (SPEC §1 step 5)
     int max_iters = 2000;            // a solve that needs more has failed
     Real min_theta = 1e-3;           // clamp of the distance to the crossing, in cells (SPEC §2)

@@ -1,8 +1,12 @@
 // Matrix-free PCG with MIC(0) (see pcg.h).
 #include "pcg.h"
 
+#include "multigrid.h"
+
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdlib>
 
 namespace aq {
 
@@ -93,7 +97,32 @@ template <int D> void Mic0Preconditioner<D>::apply(const std::vector<Real>& r, s
     }
 }
 
-template <int D> PcgSolver<D>::PcgSolver() : precon_(std::make_unique<Mic0Preconditioner<D>>()) {}
+template <int D>
+PcgSolver<D>::PcgSolver(PressureSolver kind)
+    : kind_(kind),
+      precon_(kind == PressureSolver::Mic0 ? std::unique_ptr<Preconditioner<D>>(std::make_unique<Mic0Preconditioner<D>>())
+                                           : std::make_unique<MultigridPreconditioner<D>>()) {}
+
+template <int D> PcgSolver<D>::~PcgSolver() = default;
+
+// z = P r with the balancing form of deflation.h when there are bubbles: Q r + (I - QA) M (I - AQ) r.
+template <int D> void PcgSolver<D>::precondition(const PoissonSystem<D>& A, const std::vector<Real>& r, std::vector<Real>& z) {
+    if (deflation_.empty()) {
+        precon_->apply(r, z);
+    } else {
+        const std::vector<Real>& dq = deflation_.apply_q(r, 0);
+        A.apply(dq, dt_);
+        const Index n = Index(r.size());
+#pragma omp parallel for schedule(static)
+        for (Index i = 0; i < n; ++i) dt_[size_t(i)] = r[size_t(i)] - dt_[size_t(i)];
+        precon_->apply(dt_, z);
+        A.apply(z, dt_);
+        const std::vector<Real>& dz = deflation_.apply_q(dt_, 1);  // Q A M t
+#pragma omp parallel for schedule(static)
+        for (Index i = 0; i < n; ++i) z[size_t(i)] += dq[size_t(i)] - dz[size_t(i)];
+    }
+    A.project_null_space(z);
+}
 
 template <int D> SolveResult PcgSolver<D>::solve(const PoissonSystem<D>& A, std::vector<Real>& x, Real tol, int max_iters) {
     const std::vector<Real>& b = A.rhs();
@@ -116,9 +145,11 @@ template <int D> SolveResult PcgSolver<D>::solve(const PoissonSystem<D>& A, std:
     res.residual = max_abs(r_) / b_norm;
     if (res.residual <= tol) { res.converged = true; return res; }
 
+    const auto t0 = std::chrono::steady_clock::now();
     precon_->setup(A);
-    precon_->apply(r_, z_);
-    A.project_null_space(z_);
+    if (kind_ == PressureSolver::Multigrid && !std::getenv("AQ_NO_DEFL")) deflation_.setup(A);
+    res.ms_setup = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    precondition(A, r_, z_);
     s_ = z_;
     Real rho = dot(A, z_, r_);
     for (res.iters = 1; res.iters <= max_iters; ++res.iters) {
@@ -130,10 +161,12 @@ template <int D> SolveResult PcgSolver<D>::solve(const PoissonSystem<D>& A, std:
         axpy(-alpha, q_, r_);
         res.residual = max_abs(r_) / b_norm;
         if (res.residual <= tol) { res.converged = true; return res; }
-        precon_->apply(r_, z_);
-        A.project_null_space(z_);
+        precondition(A, r_, z_);
+        // Polak-Ribiere's beta (flexible CG), z.(r - r_old) / rho = -alpha z.q / rho: the float
+        // V-cycle is linear only up to round-off, and this form keeps CG's convergence when the
+        // preconditioner varies that little (Notay 2000); for a fixed one it equals z.r / rho.
         const Real rho_new = dot(A, z_, r_);
-        const Real beta = rho_new / rho;
+        const Real beta = -alpha * dot(A, z_, q_) / rho;
         rho = rho_new;
 #pragma omp parallel for schedule(static)
         for (Index i = 0; i < Index(n); ++i) s_[size_t(i)] = z_[size_t(i)] + beta * s_[size_t(i)];

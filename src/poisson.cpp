@@ -19,6 +19,7 @@ template <int D> void PoissonSystem<D>::reset(const GridShape<D>& grid) {
     diag_.assign(nc, 0);
     b_.assign(nc, 0);
     unknown_.assign(nc, 0);
+    liquid_.assign(nc, 0);
     component_.assign(nc, -1);
     singular_.clear();
     theta_clamps_ = 0;
@@ -32,7 +33,7 @@ void PoissonSystem<D>::assemble_free_surface(const CellField<D>& phi, const Cell
     reset(g);
     const Real beta = 1 / rho_liquid, h = g.h;
     n_unknowns_ = 0;
-    for (Index i = 0; i < g.n_cells(); ++i) n_unknowns_ += (unknown_[size_t(i)] = phi[i] < 0);
+    for (Index i = 0; i < g.n_cells(); ++i) n_unknowns_ += (unknown_[size_t(i)] = liquid_[size_t(i)] = phi[i] < 0);
     auto J_at = [&](const IVec<D>& c) { return J ? (*J)(c) : Real(0); };
 
     int clamps = 0;
@@ -82,6 +83,7 @@ void PoissonSystem<D>::assemble_two_phase(const CellField<D>& phi, const CellFie
     reset(g);
     const Real h = g.h, beta_l = 1 / rho_liquid, beta_a = 1 / rho_air;
     std::fill(unknown_.begin(), unknown_.end(), char(1));
+    for (Index i = 0; i < g.n_cells(); ++i) liquid_[size_t(i)] = phi[i] < 0;
     n_unknowns_ = g.n_cells();
     auto J_at = [&](const IVec<D>& c) { return J ? (*J)(c) : Real(0); };
     auto beta_of = [&](bool liquid) { return liquid ? beta_l : beta_a; };
@@ -169,6 +171,12 @@ template <int D> void PoissonSystem<D>::finish(const FaceField<D>& u_star, Real 
         b_[size_t(i)] = -div / (h * dt) - jt / h;
     });
     b_scale_ = scale.empty() ? 0 : *std::max_element(scale.begin(), scale.end());
+    for (int a = 0; a < D; ++a) {
+        up_[size_t(a)].resize(b_.size());
+        for_each_cell(g, [&](const IVec<D>& c, Index i) {
+            up_[size_t(a)][size_t(i)] = c[a] + 1 < g.res[a] ? couple_[a][size_t(g.face_index(a, c + unit<D>(a)))] : 0;
+        });
+    }
     find_null_spaces();
     project_null_space(b_);  // a pure-Neumann component's right-hand side must sum to zero
 }
@@ -220,21 +228,35 @@ template <int D> void PoissonSystem<D>::project_null_space(std::vector<Real>& x)
     }
 }
 
+// Row by row along x with the cell-indexed couplings: the stencil apply the solvers' cost is
+// counted in (docs/performance.md).
 template <int D> void PoissonSystem<D>::apply(const std::vector<Real>& x, std::vector<Real>& y) const {
     const GridShape<D>& g = grid_;
     y.resize(x.size());
-    for_each_cell(g, [&](const IVec<D>& c, Index i) {
-        if (!unknown_[size_t(i)]) { y[size_t(i)] = 0; return; }
-        Real v = diag_[size_t(i)] * x[size_t(i)];
-        for (int a = 0; a < D; ++a) {
-            if (c[a] > 0) v += couple_[a][size_t(g.face_index(a, c))] * x[size_t(g.index(c - unit<D>(a)))];
-            if (c[a] + 1 < g.res[a]) {
-                const IVec<D> up = c + unit<D>(a);
-                v += couple_[a][size_t(g.face_index(a, up))] * x[size_t(g.index(up))];
+    const int nx = g.res[0];
+    Index rows = 1;
+    std::array<Index, D> stride{};
+    for (int a = 0; a < D; ++a) { stride[size_t(a)] = a == 0 ? 1 : stride[size_t(a - 1)] * g.res[a - 1]; if (a > 0) rows *= g.res[a]; }
+#pragma omp parallel for schedule(static)
+    for (Index row = 0; row < rows; ++row) {
+        IVec<D> c = IVec<D>::Zero();
+        Index rest = row;
+        for (int a = 1; a < D; ++a) { c[a] = int(rest % g.res[a]); rest /= g.res[a]; }
+        const Index base = row * nx;
+        for (int i = 0; i < nx; ++i) {
+            const Index q = base + i;
+            if (!unknown_[size_t(q)]) { y[size_t(q)] = 0; continue; }
+            Real v = diag_[size_t(q)] * x[size_t(q)];
+            if (i > 0) v += up_[0][size_t(q - 1)] * x[size_t(q - 1)];
+            if (i + 1 < nx) v += up_[0][size_t(q)] * x[size_t(q + 1)];
+            for (int a = 1; a < D; ++a) {
+                const Index st = stride[size_t(a)];
+                if (c[a] > 0) v += up_[size_t(a)][size_t(q - st)] * x[size_t(q - st)];
+                if (c[a] + 1 < g.res[a]) v += up_[size_t(a)][size_t(q)] * x[size_t(q + st)];
             }
+            y[size_t(q)] = v;
         }
-        y[size_t(i)] = v;
-    });
+    }
 }
 
 template <int D> void PoissonSystem<D>::update_velocity(const std::vector<Real>& p, Real dt, FaceField<D>& u) const {

@@ -46,10 +46,17 @@ public:
     Real rhs_scale() const { return b_scale_; }
     const std::vector<Real>& diag() const { return diag_; }
     const std::vector<char>& unknown() const { return unknown_; }
+    // Per cell: 1 in the liquid (phi < 0), 0 in the air; in the free-surface model only the liquid
+    // holds unknowns.
+    const std::vector<char>& liquid() const { return liquid_; }
     // Off-diagonal coupling of cell c with c + e_a (zero unless both are unknowns): A_{c,c+e_a}.
     Real off_diag(int axis, Index face) const { return couple_[axis][size_t(face)]; }
+    // The same couplings indexed by cell: up(a)[i] = A_{i, i+e_a} (zero at the top side).
+    const std::vector<Real>& up(int axis) const { return up_[size_t(axis)]; }
     Index n_unknowns() const { return n_unknowns_; }
     int theta_clamps() const { return theta_clamps_; }
+    // The cells of each pure-Neumann component (constant null space).
+    const std::vector<std::vector<Index>>& singular_components() const { return singular_; }
 
 private:
     void reset(const GridShape<D>& grid);
@@ -58,8 +65,9 @@ private:
 
     GridShape<D> grid_;
     std::array<std::vector<Real>, D> w_, jump_, couple_;  // per face
+    std::array<std::vector<Real>, D> up_;                 // per cell: couple_ of the face above
     std::vector<Real> diag_, b_;                           // per cell
-    std::vector<char> unknown_;                            // per cell
+    std::vector<char> unknown_, liquid_;                   // per cell
     std::vector<int> component_;                           // per cell: index into singular_, or -1
     std::vector<std::vector<Index>> singular_;             // cells of each pure-Neumann component
     Real b_scale_ = 0;

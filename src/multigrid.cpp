@@ -1,0 +1,375 @@
+// Multigrid V-cycle preconditioner (see multigrid.h).
+#include "multigrid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <deque>
+#include <limits>
+
+namespace aq {
+
+namespace {
+
+// Calls f(row, c) for every row of a box (the cells along axis 0 that share the other
+// coordinates), in parallel; c holds the row's coordinates with c[0] = 0.
+template <int D, class F> void for_each_row(const IVec<D>& res, F&& f) {
+    Index rows = 1;
+    for (int a = 1; a < D; ++a) rows *= res[a];
+#pragma omp parallel for schedule(static)
+    for (Index row = 0; row < rows; ++row) {
+        IVec<D> c = IVec<D>::Zero();
+        Index rest = row;
+        for (int a = 1; a < D; ++a) { c[a] = int(rest % res[a]); rest /= res[a]; }
+        f(row, c);
+    }
+}
+
+// The 1D weight of coarse cell J in the (bi/tri)linear interpolation to fine cell i along one
+// axis of nc coarse cells: 3/4 for i's own block, 1/4 for the next block on i's side; at a
+// domain side that neighbour is the block itself (a mirror: the Neumann wall), so it gets 1.
+inline float weight_1d(int i, int J, int nc) {
+    const int I = i / 2;
+    int nb = I + ((i & 1) ? 1 : -1);
+    if (nb < 0 || nb >= nc) nb = I;
+    return (J == I ? 0.75f : 0.f) + (J == nb ? 0.25f : 0.f);
+}
+
+}  // namespace
+
+template <int D> MultigridPreconditioner<D>::MultigridPreconditioner(const MultigridOptions& options) : opt_(options) {
+    if (const char* e = std::getenv("AQ_MG_PRE")) opt_.pre_sweeps = std::atoi(e);
+    if (const char* e = std::getenv("AQ_MG_BND")) opt_.boundary_sweeps = std::atoi(e);
+    if (const char* e = std::getenv("AQ_MG_COARSE")) opt_.coarsest_cells = std::atoi(e);
+}
+
+template <int D> void MultigridPreconditioner<D>::build_levels(const IVec<D>& res0) {
+    if (!levels_.empty() && levels_[0].res == res0) return;  // same grid: the storage is reused
+    levels_.clear();
+    IVec<D> res = res0;
+    for (;;) {
+        Level L;
+        L.res = res;
+        L.n = GridShape<D>::count(res);
+        Index s = 1;
+        for (int a = 0; a < D; ++a) { L.stride[size_t(a)] = s; s *= res[a]; }
+        const size_t n = size_t(L.n);
+        L.diag.assign(n, 0);
+        L.inv_diag.assign(n, 0);
+        for (int a = 0; a < D; ++a) L.up[size_t(a)].assign(n, 0);
+        L.active.assign(n, 0);
+        L.x.assign(n, 0);
+        L.b.assign(n, 0);
+        L.r.assign(n, 0);
+        levels_.push_back(std::move(L));
+        if (GridShape<D>::count(res) <= opt_.coarsest_cells || (res.array() <= 1).all()) break;
+        res = (res.array() + 1) / 2;
+    }
+}
+
+template <int D> void MultigridPreconditioner<D>::load_finest(const PoissonSystem<D>& A) {
+    Level& L = levels_[0];
+    const GridShape<D>& g = A.grid();
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < g.n_cells(); ++i) {
+        const bool unk = A.unknown()[size_t(i)] && A.diag()[size_t(i)] > 0;
+        L.diag[size_t(i)] = unk ? float(A.diag()[size_t(i)]) : 0.f;
+        L.active[size_t(i)] = unk;
+        for (int a = 0; a < D; ++a) L.up[size_t(a)][size_t(i)] = float(A.up(a)[size_t(i)]);
+    }
+}
+
+// A_c = 1/2 P0^T A P0 (multigrid.h): coarse coupling = half the fine couplings across the coarse
+// face; coarse diagonal = half of (the children's diagonals plus twice their internal couplings).
+template <int D> void MultigridPreconditioner<D>::coarsen(const Level& f, Level& c) const {
+    const IVec<D> fres = f.res;
+    for_each_point<D>(c.res, [&](const IVec<D>& C, Index I) {
+        double d = 0;
+        std::array<double, D> up{};
+        for (int k = 0; k < DimTraits<D>::n_corners; ++k) {
+            IVec<D> q;
+            bool in = true;
+            for (int a = 0; a < D; ++a) {
+                q[a] = 2 * C[a] + ((k >> a) & 1);
+                in = in && q[a] < fres[a];
+            }
+            if (!in) continue;
+            Index i = 0;
+            for (int a = 0; a < D; ++a) i += Index(q[a]) * f.stride[size_t(a)];
+            if (!f.active[size_t(i)]) continue;
+            d += f.diag[size_t(i)];
+            for (int a = 0; a < D; ++a) {
+                const double k_up = f.up[size_t(a)][size_t(i)];
+                if ((q[a] & 1) == 0) d += 2 * k_up;     // the sibling above is in the same block
+                else up[size_t(a)] += k_up;              // the cell above is in the next block
+            }
+        }
+        // Round-off can leave a block tied to nothing with a tiny diagonal; it is one of a pure
+        // Neumann component, and its row sum is zero.
+        const bool act = d > 0;
+        c.diag[size_t(I)] = act ? float(0.5 * d) : 0.f;
+        c.active[size_t(I)] = act;
+        for (int a = 0; a < D; ++a) c.up[size_t(a)][size_t(I)] = act ? float(0.5 * up[size_t(a)]) : 0.f;
+    });
+    // A coupling to an inactive block (no unknown below it) is zero already: its fine couplings
+    // all joined unknowns. Make the pairs symmetric in the flags too.
+    for_each_point<D>(c.res, [&](const IVec<D>& C, Index I) {
+        for (int a = 0; a < D; ++a)
+            if (C[a] + 1 < c.res[a] && !c.active[size_t(I + c.stride[size_t(a)])]) c.up[size_t(a)][size_t(I)] = 0;
+    });
+}
+
+// Cells next to a Dirichlet face (the diagonal exceeds the couplings) or a coefficient jump (the
+// couplings differ by more than 4x): where the coarse grid represents the error worst.
+template <int D> void MultigridPreconditioner<D>::find_boundary(Level& L) const {
+    L.boundary.clear();
+    for (Index i = 0; i < L.n; ++i) {
+        if (!L.active[size_t(i)]) continue;
+        Index rest = i;
+        float sum = 0, lo = std::numeric_limits<float>::max(), hi = 0;
+        for (int a = 0; a < D; ++a) {
+            const int ca = int(rest % L.res[a]);
+            rest /= L.res[a];
+            const Index s = L.stride[size_t(a)];
+            for (float k : {ca > 0 ? L.up[size_t(a)][size_t(i - s)] : 0.f, L.up[size_t(a)][size_t(i)]}) {
+                if (k == 0) continue;
+                sum -= k;
+                lo = std::min(lo, -k);
+                hi = std::max(hi, -k);
+            }
+        }
+        const float d = L.diag[size_t(i)];
+        if (d > 1.01f * sum || hi > 4 * lo) L.boundary.push_back(i);
+    }
+}
+
+template <int D> void MultigridPreconditioner<D>::factor_coarsest() {
+    const Level& L = levels_.back();
+    coarse_cells_.clear();
+    std::vector<int> slot(size_t(L.n), -1);
+    for (Index i = 0; i < L.n; ++i)
+        if (L.active[size_t(i)]) { slot[size_t(i)] = int(coarse_cells_.size()); coarse_cells_.push_back(i); }
+    const int m = int(coarse_cells_.size());
+    Eigen::MatrixXd M = Eigen::MatrixXd::Zero(m, m);
+    for (int k = 0; k < m; ++k) {
+        const Index i = coarse_cells_[size_t(k)];
+        M(k, k) = L.diag[size_t(i)];
+        for (int a = 0; a < D; ++a) {
+            const float c = L.up[size_t(a)][size_t(i)];
+            if (c == 0) continue;
+            const int j = slot[size_t(i + L.stride[size_t(a)])];
+            M(k, j) = M(j, k) = c;
+        }
+    }
+    // Pin the constant of each pure-Neumann component (zero row sums throughout): adding
+    // s 1 1^T there makes M definite and leaves the solution of a consistent system alone.
+    std::vector<char> seen(size_t(m), 0);
+    for (int s0 = 0; s0 < m; ++s0) {
+        if (seen[size_t(s0)]) continue;
+        std::vector<int> comp;
+        std::deque<int> queue{s0};
+        seen[size_t(s0)] = 1;
+        bool anchored = false;
+        while (!queue.empty()) {
+            const int k = queue.front();
+            queue.pop_front();
+            comp.push_back(k);
+            double off = 0;
+            for (int j = 0; j < m; ++j) {
+                if (j == k || M(k, j) == 0) continue;
+                off -= M(k, j);
+                if (!seen[size_t(j)]) { seen[size_t(j)] = 1; queue.push_back(j); }
+            }
+            if (M(k, k) > off * (1 + 1e-4)) anchored = true;
+        }
+        if (anchored) continue;
+        double mean = 0;
+        for (int k : comp) mean += M(k, k);
+        mean /= double(comp.size() * comp.size());
+        for (int k : comp)
+            for (int j : comp) M(k, j) += mean;
+    }
+    coarse_llt_.compute(M);
+    if (coarse_llt_.info() != Eigen::Success) {
+        // Float coefficients can leave a nearly singular block indefinite by round-off.
+        M.diagonal() *= 1 + 1e-5;
+        coarse_llt_.compute(M);
+    }
+    coarse_rhs_.resize(m);
+}
+
+template <int D> void MultigridPreconditioner<D>::setup(const PoissonSystem<D>& A) {
+    build_levels(A.grid().res);
+    load_finest(A);
+    for (size_t l = 1; l < levels_.size(); ++l) coarsen(levels_[l - 1], levels_[l]);
+    for (Level& L : levels_) {
+        for (Index i = 0; i < L.n; ++i) L.inv_diag[size_t(i)] = L.active[size_t(i)] ? 1.f / L.diag[size_t(i)] : 0.f;
+        find_boundary(L);
+    }
+    factor_coarsest();
+}
+
+// One Gauss-Seidel half-sweep over the cells of one colour ((sum of coordinates) % 2 == color).
+// Cells of one colour only read the other, so the rows run in parallel with the same result.
+template <int D> void MultigridPreconditioner<D>::smooth(const Level& L, int color) const {
+    const int nx = L.res[0];
+    for_each_row<D>(L.res, [&](Index row, const IVec<D>& c) {
+        int parity = color;
+        for (int a = 1; a < D; ++a) parity += c[a];
+        const Index base = row * nx;
+        for (int i = parity & 1; i < nx; i += 2) {
+            const Index q = base + i;
+            if (!L.active[size_t(q)]) continue;
+            float s = L.b[size_t(q)];
+            if (i > 0) s -= L.up[0][size_t(q - 1)] * L.x[size_t(q - 1)];
+            if (i + 1 < nx) s -= L.up[0][size_t(q)] * L.x[size_t(q + 1)];
+            for (int a = 1; a < D; ++a) {
+                const Index st = L.stride[size_t(a)];
+                if (c[a] > 0) s -= L.up[size_t(a)][size_t(q - st)] * L.x[size_t(q - st)];
+                if (c[a] + 1 < L.res[a]) s -= L.up[size_t(a)][size_t(q)] * L.x[size_t(q + st)];
+            }
+            L.x[size_t(q)] = s * L.inv_diag[size_t(q)];
+        }
+    });
+}
+
+template <int D> void MultigridPreconditioner<D>::residual(const Level& L) const {
+    const int nx = L.res[0];
+    for_each_row<D>(L.res, [&](Index row, const IVec<D>& c) {
+        const Index base = row * nx;
+        for (int i = 0; i < nx; ++i) {
+            const Index q = base + i;
+            if (!L.active[size_t(q)]) { L.r[size_t(q)] = 0; continue; }
+            float s = L.b[size_t(q)] - L.diag[size_t(q)] * L.x[size_t(q)];
+            if (i > 0) s -= L.up[0][size_t(q - 1)] * L.x[size_t(q - 1)];
+            if (i + 1 < nx) s -= L.up[0][size_t(q)] * L.x[size_t(q + 1)];
+            for (int a = 1; a < D; ++a) {
+                const Index st = L.stride[size_t(a)];
+                if (c[a] > 0) s -= L.up[size_t(a)][size_t(q - st)] * L.x[size_t(q - st)];
+                if (c[a] + 1 < L.res[a]) s -= L.up[size_t(a)][size_t(q)] * L.x[size_t(q + st)];
+            }
+            L.r[size_t(q)] = s;
+        }
+    });
+}
+
+// Gauss-Seidel over the boundary cells in list order (forward, pre-smoothing) or reverse
+// (post-smoothing: the adjoint, which keeps the V-cycle symmetric). Serial: the order matters.
+template <int D> void MultigridPreconditioner<D>::smooth_boundary(const Level& L, bool forward) const {
+    const Index nb = Index(L.boundary.size());
+    for (int sweep = 0; sweep < opt_.boundary_sweeps; ++sweep)
+        for (Index k = 0; k < nb; ++k) {
+            const Index q = L.boundary[size_t(forward ? k : nb - 1 - k)];
+            Index rest = q;
+            float s = L.b[size_t(q)];
+            for (int a = 0; a < D; ++a) {
+                const int ca = int(rest % L.res[a]);
+                rest /= L.res[a];
+                const Index st = L.stride[size_t(a)];
+                if (ca > 0) s -= L.up[size_t(a)][size_t(q - st)] * L.x[size_t(q - st)];
+                if (ca + 1 < L.res[a]) s -= L.up[size_t(a)][size_t(q)] * L.x[size_t(q + st)];
+            }
+            L.x[size_t(q)] = s * L.inv_diag[size_t(q)];
+        }
+}
+
+// r_c = P^T r_f: each coarse cell gathers the (up to) 4 fine cells per axis its interpolation
+// weights reach, the weights a product of weight_1d along the axes.
+template <int D> void MultigridPreconditioner<D>::restrict_to(const Level& f, const Level& c) const {
+    for_each_point<D>(c.res, [&](const IVec<D>& C, Index I) {
+        if (!c.active[size_t(I)]) { c.b[size_t(I)] = 0; return; }
+        std::array<std::array<float, 4>, D> w;
+        std::array<std::array<Index, 4>, D> off;
+        std::array<int, D> m;
+        for (int a = 0; a < D; ++a) {
+            m[size_t(a)] = 0;
+            for (int t = 0; t < 4; ++t) {
+                const int i = 2 * C[a] - 1 + t;
+                if (i < 0 || i >= f.res[a]) continue;
+                const float wt = weight_1d(i, C[a], c.res[a]);
+                if (wt == 0) continue;
+                w[size_t(a)][size_t(m[size_t(a)])] = wt;
+                off[size_t(a)][size_t(m[size_t(a)]++)] = Index(i) * f.stride[size_t(a)];
+            }
+        }
+        float s = 0;
+        if constexpr (D == 2) {
+            for (int t1 = 0; t1 < m[1]; ++t1) {
+                float row = 0;
+                for (int t0 = 0; t0 < m[0]; ++t0) row += w[0][size_t(t0)] * f.r[size_t(off[1][size_t(t1)] + off[0][size_t(t0)])];
+                s += w[1][size_t(t1)] * row;
+            }
+        } else {
+            for (int t2 = 0; t2 < m[2]; ++t2)
+                for (int t1 = 0; t1 < m[1]; ++t1) {
+                    const Index base = off[2][size_t(t2)] + off[1][size_t(t1)];
+                    float row = 0;
+                    for (int t0 = 0; t0 < m[0]; ++t0) row += w[0][size_t(t0)] * f.r[size_t(base + off[0][size_t(t0)])];
+                    s += w[2][size_t(t2)] * w[1][size_t(t1)] * row;
+                }
+        }
+        c.b[size_t(I)] = s;
+    });
+}
+
+// x_f += P x_c: each fine cell interpolates the 2^D coarse cells around it (zero where inactive).
+template <int D> void MultigridPreconditioner<D>::prolong_add(const Level& c, const Level& f) const {
+    for_each_point<D>(f.res, [&](const IVec<D>& q, Index i) {
+        if (!f.active[size_t(i)]) return;
+        IVec<D> own, nb;
+        for (int a = 0; a < D; ++a) {
+            own[a] = q[a] / 2;
+            nb[a] = own[a] + ((q[a] & 1) ? 1 : -1);
+            if (nb[a] < 0 || nb[a] >= c.res[a]) nb[a] = own[a];
+        }
+        float s = 0;
+        for (int k = 0; k < DimTraits<D>::n_corners; ++k) {
+            float w = 1;
+            Index I = 0;
+            for (int a = 0; a < D; ++a) {
+                const bool far = (k >> a) & 1;
+                w *= far ? 0.25f : 0.75f;
+                I += Index(far ? nb[a] : own[a]) * c.stride[size_t(a)];
+            }
+            s += w * c.x[size_t(I)];  // inactive coarse cells hold x = 0
+        }
+        f.x[size_t(i)] += s;
+    });
+}
+
+template <int D> void MultigridPreconditioner<D>::solve_coarsest(const Level& L) const {
+    for (size_t k = 0; k < coarse_cells_.size(); ++k) coarse_rhs_[Eigen::Index(k)] = L.b[size_t(coarse_cells_[k])];
+    const Eigen::VectorXd y = coarse_llt_.solve(coarse_rhs_);
+    std::fill(L.x.begin(), L.x.end(), 0.f);
+    for (size_t k = 0; k < coarse_cells_.size(); ++k) L.x[size_t(coarse_cells_[k])] = float(y[Eigen::Index(k)]);
+}
+
+template <int D> void MultigridPreconditioner<D>::vcycle(size_t l) const {
+    const Level& L = levels_[l];
+    if (l + 1 == levels_.size()) { solve_coarsest(L); return; }
+    std::fill(L.x.begin(), L.x.end(), 0.f);
+    for (int s = 0; s < opt_.pre_sweeps; ++s) { smooth(L, 0); smooth(L, 1); }
+    smooth_boundary(L, true);
+    residual(L);
+    restrict_to(L, levels_[l + 1]);
+    vcycle(l + 1);
+    prolong_add(levels_[l + 1], L);
+    smooth_boundary(L, false);
+    for (int s = 0; s < opt_.pre_sweeps; ++s) { smooth(L, 1); smooth(L, 0); }
+}
+
+template <int D> void MultigridPreconditioner<D>::apply(const std::vector<Real>& r, std::vector<Real>& z) const {
+    const Level& L = levels_[0];
+    const size_t n = size_t(L.n);
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < Index(n); ++i) L.b[size_t(i)] = L.active[size_t(i)] ? float(r[size_t(i)]) : 0.f;
+    vcycle(0);
+    z.resize(n);
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < Index(n); ++i) z[size_t(i)] = L.x[size_t(i)];
+}
+
+template class MultigridPreconditioner<2>;
+template class MultigridPreconditioner<3>;
+
+}  // namespace aq

@@ -1,0 +1,80 @@
+// Geometric multigrid V-cycle as a CG preconditioner for the ghost-fluid pressure system
+// (McAdams, Sifakis, Teran 2010, "A parallel multigrid Poisson solver for fluids simulation on
+// large grids"; docs/performance.md).
+//
+// Levels are cell grids of half the resolution. A coarse operator is half the Galerkin product
+// with piecewise-constant aggregation, A_c = 1/2 P0^T A P0: each coarse coupling is half the sum
+// of the fine couplings across the coarse face, and the coarse diagonal keeps whatever ties a
+// block to the outside (GFM Dirichlet faces, the two-phase density jump), so every system the
+// solver assembles (free surface, two-phase at 1000:1, pure Neumann) is carried down consistently,
+// and a constant null space stays one. For the Laplacian it equals 2^D times the rediscretized
+// operator, which is what the cell-centred (bi/tri)linear transfers P (prolongation) and P^T
+// (restriction) expect. Smoothing is red-black Gauss-Seidel, symmetric (red-black before the
+// coarse correction, black-red after), with extra sweeps on the cells next to a Dirichlet face or
+// a coefficient jump; the coarsest level is solved exactly by a dense Cholesky factorization, so
+// the V-cycle is a fixed symmetric positive operator, as CG needs.
+//
+// The hierarchy is stored in float (its result only preconditions; CG runs in double) and is
+// reused across solves: set-up re-coarsens the coefficients into the same storage while the
+// grid stays the same.
+#pragma once
+#include "pcg.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+#include <array>
+#include <vector>
+
+namespace aq {
+
+struct MultigridOptions {
+    int pre_sweeps = 2;        // symmetric red-black Gauss-Seidel sweeps before / after the coarse correction
+    int boundary_sweeps = 2;   // extra sweeps on the cells next to a Dirichlet face or coefficient jump
+    int coarsest_cells = 256;  // a level with at most this many cells is solved exactly
+};
+
+template <int D> class MultigridPreconditioner final : public Preconditioner<D> {
+public:
+    explicit MultigridPreconditioner(const MultigridOptions& options = {});
+    void setup(const PoissonSystem<D>& A) override;
+    void apply(const std::vector<Real>& r, std::vector<Real>& z) const override;
+
+    int levels() const { return int(levels_.size()); }
+    const IVec<D>& level_res(int l) const { return levels_[size_t(l)].res; }
+
+private:
+    struct Level {
+        IVec<D> res;
+        Index n = 0;
+        std::array<Index, D> stride{};
+        std::vector<float> diag, inv_diag;
+        std::array<std::vector<float>, D> up;  // coupling of cell c with c + e_a, stored at c (0 at the top side)
+        std::vector<char> active;              // an unknown with a positive diagonal
+        std::vector<Index> boundary;           // cells that get the extra sweeps
+        mutable std::vector<float> x, b, r;
+    };
+
+    void build_levels(const IVec<D>& res0);
+    void load_finest(const PoissonSystem<D>& A);
+    void coarsen(const Level& f, Level& c) const;
+    void find_boundary(Level& L) const;
+    void factor_coarsest();
+    void smooth(const Level& L, int color) const;
+    void smooth_boundary(const Level& L, bool forward) const;
+    void residual(const Level& L) const;
+    void restrict_to(const Level& f, const Level& c) const;
+    void prolong_add(const Level& c, const Level& f) const;
+    void solve_coarsest(const Level& L) const;
+    void vcycle(size_t l) const;
+
+    MultigridOptions opt_;
+    std::vector<Level> levels_;
+    // The coarsest level: its active cells, numbered, and the factorization of its matrix (with
+    // each pure-Neumann component's constant pinned, so that it is definite).
+    std::vector<Index> coarse_cells_;
+    Eigen::LLT<Eigen::MatrixXd> coarse_llt_;
+    mutable Eigen::VectorXd coarse_rhs_;
+};
+
+}  // namespace aq
