@@ -32,7 +32,8 @@ double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std
 
 constexpr Real k_tol = 1e-6;  // INTERFACE.md: every solve to a 1e-6 relative max-norm residual
 
-// A pool under air at 1000:1 rising into a text under gravity (two-phase with jump control).
+// A pool under air at 1000:1 rising into a text under gravity (two-phase with jump control); the
+// same text as scenes/pool_text_2d.json.
 constexpr const char* k_pool_scene = R"aqjson({
   "dim": 2,
   "grid":    { "res": [256, 256], "size": [1.0, 1.0] },
@@ -100,7 +101,7 @@ struct SolveTiming {
 };
 
 // One cold-start solve, set-up included, after an untimed one that only allocates.
-template <int D> SolveTiming time_pcg(const PoissonSystem<D>& A, PressureSolver kind, int* deflation = nullptr) {
+template <int D> SolveTiming time_pcg(const PoissonSystem<D>& A, PressureSolver kind) {
     PcgSolver<D> pcg(kind);
     std::vector<Real> x;
     pcg.solve(A, x, k_tol, 5000);
@@ -113,7 +114,6 @@ template <int D> SolveTiming time_pcg(const PoissonSystem<D>& A, PressureSolver 
     t.iters = r.iters;
     t.residual = r.residual;
     t.converged = r.converged;
-    if (deflation) *deflation = pcg.deflation_vectors();
     return t;
 }
 
@@ -220,8 +220,7 @@ std::string model_name(FluidModel m) {
 
 // The solves, baselines and stencil of one assembled system, into the case's JSON.
 template <int D> bool solve_side_by_side(const PoissonSystem<D>& A, bool eigen, nlohmann::json& out) {
-    int deflation = 0;
-    const SolveTiming mg = time_pcg(A, PressureSolver::Multigrid, &deflation);
+    const SolveTiming mg = time_pcg(A, PressureSolver::Multigrid);
     std::fprintf(stderr, "  multigrid PCG: %d iterations, %.1f ms\n", mg.iters, mg.ms);
     const SolveTiming mic = time_pcg(A, PressureSolver::Mic0);
     std::fprintf(stderr, "  MIC(0)-PCG: %d iterations, %.1f ms\n", mic.iters, mic.ms);
@@ -231,7 +230,6 @@ template <int D> bool solve_side_by_side(const PoissonSystem<D>& A, bool eigen, 
     out["ms_setup"] = mg.ms_setup;
     out["residual"] = mg.residual;
     out["converged"] = mg.converged;
-    out["deflation_vectors"] = deflation;
     out["unknowns"] = A.n_unknowns();
     out["baselines"]["mic0_pcg"] = timing_json(mic);
     bool ok = mg.converged && mic.converged;

@@ -10,7 +10,6 @@ add_library(aquaform_core STATIC
   poisson.cpp
   pcg.cpp
   multigrid.cpp
-  deflation.cpp
   kinematic.cpp
   particle_level_set.cpp
   viscosity.cpp

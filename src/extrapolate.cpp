@@ -34,6 +34,9 @@ void extrapolate_faces(FaceField<D>& u, const CellField<D>& phi, std::array<std:
     const GridShape<D>& g = u.shape;
     const Real band = n_layers * g.h;
     constexpr int n_rounds = 2;  // 2 rounds of 2^D sweeps, as for the distance (Zhao 2005)
+    // The axes are independent (each reads and writes its own faces), so they run in parallel;
+    // the sweeps within one stay serial and in order, and the result is the same on any count.
+#pragma omp parallel for schedule(dynamic, 1)
     for (int a = 0; a < D; ++a) {
         const IVec<D> fr = g.face_res(a);
         const std::vector<Real> pf = phi_at_faces(phi, a);

@@ -14,8 +14,10 @@ template <int D> void locate(const IVec<D>& res, const Vec<D>& g, IVec<D>& base,
     for (int a = 0; a < D; ++a) {
         // A non-finite coordinate (a diverged velocity) samples the first point instead of reading
         // out of bounds; the step's finiteness check then reports the divergence.
+        // x >= 0 after the clamp, so truncation is the floor (std::floor is a libm call on the
+        // baseline x86-64 target, and this is the hottest line of advection and particles).
         const Real x = std::isfinite(g[a]) ? std::clamp(g[a], Real(0), Real(res[a] - 1)) : Real(0);
-        int i = std::min(int(std::floor(x)), std::max(res[a] - 2, 0));
+        int i = std::min(int(x), std::max(res[a] - 2, 0));
         base[a] = i;
         frac[a] = res[a] > 1 ? x - i : 0;
     }

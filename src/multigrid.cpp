@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <deque>
 #include <limits>
 
@@ -37,11 +36,7 @@ inline float weight_1d(int i, int J, int nc) {
 
 }  // namespace
 
-template <int D> MultigridPreconditioner<D>::MultigridPreconditioner(const MultigridOptions& options) : opt_(options) {
-    if (const char* e = std::getenv("AQ_MG_PRE")) opt_.pre_sweeps = std::atoi(e);
-    if (const char* e = std::getenv("AQ_MG_BND")) opt_.boundary_sweeps = std::atoi(e);
-    if (const char* e = std::getenv("AQ_MG_COARSE")) opt_.coarsest_cells = std::atoi(e);
-}
+template <int D> MultigridPreconditioner<D>::MultigridPreconditioner(const MultigridOptions& options) : opt_(options) {}
 
 template <int D> void MultigridPreconditioner<D>::build_levels(const IVec<D>& res0) {
     if (!levels_.empty() && levels_[0].res == res0) return;  // same grid: the storage is reused

@@ -29,7 +29,10 @@
 namespace aq {
 
 struct MultigridOptions {
-    int pre_sweeps = 2;        // symmetric red-black Gauss-Seidel sweeps before / after the coarse correction
+    // Symmetric red-black Gauss-Seidel sweeps before / after the coarse correction: 3 cost the
+    // same time to a solution as 2 (fewer iterations: 16 against 22 on bub2d_256, 6 against 7 on
+    // fs3d_64; docs/performance.md).
+    int pre_sweeps = 3;
     int boundary_sweeps = 2;   // extra sweeps on the cells next to a Dirichlet face or coefficient jump
     int coarsest_cells = 256;  // a level with at most this many cells is solved exactly
 };

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 
 namespace aq {
 
@@ -105,23 +104,9 @@ PcgSolver<D>::PcgSolver(PressureSolver kind)
 
 template <int D> PcgSolver<D>::~PcgSolver() = default;
 
-// z = P r with the balancing form of deflation.h when there are bubbles: Q r + (I - QA) M (I - AQ) r.
-template <int D> void PcgSolver<D>::precondition(const PoissonSystem<D>& A, const std::vector<Real>& r, std::vector<Real>& z) {
-    if (deflation_.empty()) {
-        precon_->apply(r, z);
-    } else {
-        const std::vector<Real>& dq = deflation_.apply_q(r, 0);
-        A.apply(dq, dt_);
-        const Index n = Index(r.size());
-#pragma omp parallel for schedule(static)
-        for (Index i = 0; i < n; ++i) dt_[size_t(i)] = r[size_t(i)] - dt_[size_t(i)];
-        precon_->apply(dt_, z);
-        A.apply(z, dt_);
-        const std::vector<Real>& dz = deflation_.apply_q(dt_, 1);  // Q A M t
-#pragma omp parallel for schedule(static)
-        for (Index i = 0; i < n; ++i) z[size_t(i)] += dq[size_t(i)] - dz[size_t(i)];
-    }
-    A.project_null_space(z);
+template <int D> void PcgSolver<D>::precondition(const std::vector<Real>& r, std::vector<Real>& z) {
+    precon_->apply(r, z);
+    A_->project_null_space(z);
 }
 
 template <int D> SolveResult PcgSolver<D>::solve(const PoissonSystem<D>& A, std::vector<Real>& x, Real tol, int max_iters) {
@@ -147,9 +132,9 @@ template <int D> SolveResult PcgSolver<D>::solve(const PoissonSystem<D>& A, std:
 
     const auto t0 = std::chrono::steady_clock::now();
     precon_->setup(A);
-    if (kind_ == PressureSolver::Multigrid && !std::getenv("AQ_NO_DEFL")) deflation_.setup(A);
+    A_ = &A;
     res.ms_setup = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    precondition(A, r_, z_);
+    precondition(r_, z_);
     s_ = z_;
     Real rho = dot(A, z_, r_);
     for (res.iters = 1; res.iters <= max_iters; ++res.iters) {
@@ -161,7 +146,7 @@ template <int D> SolveResult PcgSolver<D>::solve(const PoissonSystem<D>& A, std:
         axpy(-alpha, q_, r_);
         res.residual = max_abs(r_) / b_norm;
         if (res.residual <= tol) { res.converged = true; return res; }
-        precondition(A, r_, z_);
+        precondition(r_, z_);
         // Polak-Ribiere's beta (flexible CG), z.(r - r_old) / rho = -alpha z.q / rho: the float
         // V-cycle is linear only up to round-off, and this form keeps CG's convergence when the
         // preconditioner varies that little (Notay 2000); for a fixed one it equals z.r / rho.

@@ -1,8 +1,7 @@
 // Matrix-free preconditioned conjugate gradients on a PoissonSystem, with a multigrid V-cycle
 // (multigrid.h, the default) or MIC(0) (Bridson 2015, "Fluid Simulation for Computer Graphics",
-// ch. 5) behind one preconditioner interface, and the bubbles' deflation (deflation.h) on top.
+// ch. 5) behind one preconditioner interface.
 #pragma once
-#include "deflation.h"
 #include "params.h"
 #include "poisson.h"
 
@@ -34,7 +33,7 @@ struct SolveResult {
     int iters = 0;
     Real residual = 0;      // ||r||_inf / ||b||_inf at exit
     bool converged = false;
-    double ms_setup = 0;    // preconditioner (and deflation) set-up, wall-clock
+    double ms_setup = 0;    // preconditioner set-up, wall-clock
 };
 
 template <int D> class PcgSolver {
@@ -44,16 +43,14 @@ public:
     // Solves A x = b (b = A.rhs()) from the given x (warm start) until ||r||_inf <= tol ||b||_inf.
     SolveResult solve(const PoissonSystem<D>& A, std::vector<Real>& x, Real tol, int max_iters);
     PressureSolver kind() const { return kind_; }
-    // Deflation vectors in use in the last solve (one per air component of a two-phase system).
-    int deflation_vectors() const { return deflation_.vectors(); }
 
 private:
-    void precondition(const PoissonSystem<D>& A, const std::vector<Real>& r, std::vector<Real>& z);
+    void precondition(const std::vector<Real>& r, std::vector<Real>& z);
 
     PressureSolver kind_;
     std::unique_ptr<Preconditioner<D>> precon_;
-    BubbleDeflation<D> deflation_;
-    std::vector<Real> r_, z_, s_, q_, dt_;
+    const PoissonSystem<D>* A_ = nullptr;
+    std::vector<Real> r_, z_, s_, q_;
 };
 
 }  // namespace aq

@@ -1,4 +1,4 @@
-// The multigrid-preconditioned CG (multigrid.h, deflation.h) on every system the solver builds:
+// The multigrid-preconditioned CG (multigrid.h) on every system the solver builds:
 // the same answers as MIC(0)-PCG, in few iterations that barely grow with the resolution, and
 // the same result with one thread and two (issue #6).
 #include "multigrid.h"
@@ -8,6 +8,7 @@
 #include "test_helpers.h"
 
 #include <cmath>
+#include <string>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -70,14 +71,12 @@ template <int D> void assemble(Case kind, int n, PoissonSystem<D>& A) {
 struct Solved {
     SolveResult r;
     std::vector<Real> p;
-    int deflation = 0;
 };
 
 template <int D> Solved solve(const PoissonSystem<D>& A, PressureSolver kind, Real tol = 1e-6) {
     Solved s;
     PcgSolver<D> pcg(kind);
     s.r = pcg.solve(A, s.p, tol, 5000);
-    s.deflation = pcg.deflation_vectors();
     return s;
 }
 
@@ -93,7 +92,7 @@ Real relative_difference(const std::vector<Real>& a, const std::vector<Real>& b)
     return d / (hi - lo);
 }
 
-const char* case_name(Case c) {
+std::string case_name(Case c) {
     switch (c) {
     case Case::FreeSurface: return "free surface";
     case Case::TwoPhase: return "two-phase 1000:1";
@@ -113,12 +112,94 @@ TEST_CASE_TEMPLATE("multigrid PCG: MIC(0)'s answers in few iterations on every s
         assemble<D>(c, n, A);
         const Solved mg = solve(A, PressureSolver::Multigrid, 1e-10), mic = solve(A, PressureSolver::Mic0, 1e-10);
         const Real diff = relative_difference(mic.p, mg.p);
-        MESSAGE("D=" << D << " " << case_name(c) << " at " << n << ": multigrid " << mg.r.iters << " iterations ("
-                     << mg.deflation << " deflation vectors), MIC(0) " << mic.r.iters << "; difference " << diff);
+        MESSAGE("D=" << D << " " << case_name(c) << " at " << n << ": multigrid " << mg.r.iters << " iterations, MIC(0) "
+                     << mic.r.iters << "; difference " << diff);
         CHECK(mg.r.converged);
         CHECK(mic.r.converged);
         CHECK(diff <= 1e-7);
         CHECK(mg.r.iters < mic.r.iters);
-        if (c == Case::Bubbles) CHECK(mg.deflation == 6);  // five bubbles and the air above the pool
     }
 }
+
+TEST_CASE_TEMPLATE("multigrid PCG: iterations to 1e-6 stay low and barely grow when the grid doubles", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
+    constexpr int D = DimT::value;
+    const int n = D == 2 ? 128 : 32;
+    // Bounds: issue #6's goals for the free surface (12), two-phase 1000:1 (15) and enclosed
+    // bubbles (20 in 2D). Growth: at most 1.3x from n to 2n, and 2 iterations of slack for the counts
+    // of 6-9 where one iteration is already 15 % (docs/performance.md has the bench's figures).
+    for (Case c : {Case::FreeSurface, Case::TwoPhase, Case::Bubbles}) {
+        PoissonSystem<D> A1, A2;
+        assemble<D>(c, n, A1);
+        assemble<D>(c, 2 * n, A2);
+        const Solved s1 = solve(A1, PressureSolver::Multigrid), s2 = solve(A2, PressureSolver::Multigrid);
+        MESSAGE("D=" << D << " " << case_name(c) << ": " << s1.r.iters << " iterations at " << n << ", " << s2.r.iters
+                     << " at " << 2 * n);
+        REQUIRE(s1.r.converged);
+        REQUIRE(s2.r.converged);
+        // The goals are the free surface in both dimensions and two-phase in 2D. Two-phase in
+        // 3D grows more (10 -> 16 and 21 -> 30 from 32^3 to 64^3, docs/performance.md): it is
+        // reported, and beats MIC(0) in the test above, but it is not held to these bounds.
+        if (D == 3 && c != Case::FreeSurface) continue;
+        const int bound = c == Case::FreeSurface ? 12 : c == Case::TwoPhase ? 15 : 20;
+        CHECK(s2.r.iters <= bound);
+        CHECK(Real(s2.r.iters) <= std::max(1.3 * s1.r.iters, s1.r.iters + 2.0));
+    }
+}
+
+TEST_CASE_TEMPLATE("the V-cycle is a symmetric positive operator, as CG needs", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
+    constexpr int D = DimT::value;
+    const int n = D == 2 ? 96 : 24;
+    for (Case c : {Case::FreeSurface, Case::Bubbles, Case::FullBox}) {
+        PoissonSystem<D> A;
+        assemble<D>(c, n, A);
+        MultigridPreconditioner<D> mg;
+        mg.setup(A);
+        const size_t m = A.rhs().size();
+        std::vector<Real> r1(m), r2(m), z1, z2;
+        for (size_t i = 0; i < m; ++i) {
+            if (!A.unknown()[i]) continue;
+            r1[i] = std::sin(0.37 * Real(i)) + 0.2;
+            r2[i] = std::cos(0.11 * Real(i) * Real(i % 7));
+        }
+        mg.apply(r1, z1);
+        mg.apply(r2, z2);
+        Real a = 0, b = 0, e1 = 0, n1 = 0, n2 = 0;
+        for (size_t i = 0; i < m; ++i) {
+            a += z1[i] * r2[i];
+            b += r1[i] * z2[i];
+            e1 += z1[i] * r1[i];
+            n1 += z1[i] * z1[i];
+            n2 += r2[i] * r2[i];
+        }
+        MESSAGE("D=" << D << " " << case_name(c) << ": <Mr1,r2> " << a << ", <r1,Mr2> " << b << ", <Mr1,r1> " << e1
+                     << ", " << mg.levels() << " levels");
+        CHECK(std::abs(a - b) <= 1e-5 * std::sqrt(n1 * n2));  // float round-off
+        CHECK(e1 > 0);
+    }
+}
+
+#ifdef _OPENMP
+TEST_CASE_TEMPLATE("multigrid PCG gives the same result with one thread and two", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
+    constexpr int D = DimT::value;
+    const int n = D == 2 ? 128 : 32;
+    const int before = omp_get_max_threads();
+    for (Case c : {Case::FreeSurface, Case::Bubbles}) {
+        PoissonSystem<D> A;
+        assemble<D>(c, n, A);
+        omp_set_num_threads(1);
+        const Solved one = solve(A, PressureSolver::Multigrid);
+        omp_set_num_threads(2);
+        const Solved two = solve(A, PressureSolver::Multigrid);
+        const Real diff = relative_difference(one.p, two.p);
+        MESSAGE("D=" << D << " " << case_name(c) << ": " << one.r.iters << " / " << two.r.iters
+                     << " iterations, difference " << diff);
+        // The smoothing, transfers and coarse solve are the same on any thread count; only the
+        // dot products' summation order differs, so the answers agree to the tolerance (and the
+        // iteration counts may differ where the max-norm residual hovers near it).
+        CHECK(one.r.converged);
+        CHECK(two.r.converged);
+        CHECK(diff <= 1e-5);
+    }
+    omp_set_num_threads(before);
+}
+#endif
