@@ -222,9 +222,41 @@ template <int D> Real sample_face_cubic(const FaceField<D>& u, int axis, const V
     return sample_cubic<D>(u.u[axis], u.shape.face_res(axis), face_coords(u.shape, axis, x));
 }
 
+// The same as sample_face for each axis, with the grid coordinates computed once and the
+// corner loop unrolled: the particles' RK3 and every back-trace call this, and it is most of
+// the advection's time (docs/performance.md).
 template <int D> Vec<D> sample_velocity(const FaceField<D>& u, const Vec<D>& x) {
+    const GridShape<D>& g = u.shape;
+    Real gx[D];
+    const Real inv_h = 1 / g.h;
+    for (int a = 0; a < D; ++a) gx[a] = (x[a] - g.origin[a]) * inv_h - 0.5;
     Vec<D> v;
-    for (int a = 0; a < D; ++a) v[a] = sample_face(u, a, x);
+    for (int a = 0; a < D; ++a) {
+        Index i0 = 0, s = 1, stride[D];
+        Real frac[D];
+        for (int b = 0; b < D; ++b) {
+            const int r = g.res[b] + (b == a);
+            const Real y = b == a ? gx[b] + 0.5 : gx[b];
+            const Real c = std::isfinite(y) ? std::clamp(y, Real(0), Real(r - 1)) : Real(0);
+            const int i = std::min(int(c), std::max(r - 2, 0));
+            frac[b] = r > 1 ? c - i : 0;
+            stride[b] = r > 1 ? s : 0;
+            i0 += Index(i) * s;
+            s *= r;
+        }
+        const Real* d = u.u[a].data() + i0;
+        if constexpr (D == 2) {
+            const Real fx = frac[0], fy = frac[1];
+            v[a] = (1 - fx) * (1 - fy) * d[0] + fx * (1 - fy) * d[stride[0]] + (1 - fx) * fy * d[stride[1]] +
+                   fx * fy * d[stride[0] + stride[1]];
+        } else {
+            const Real fx = frac[0], fy = frac[1], fz = frac[2];
+            const Index sx = stride[0], sy = stride[1], sz = stride[2];
+            v[a] = (1 - fx) * (1 - fy) * (1 - fz) * d[0] + fx * (1 - fy) * (1 - fz) * d[sx] +
+                   (1 - fx) * fy * (1 - fz) * d[sy] + fx * fy * (1 - fz) * d[sx + sy] + (1 - fx) * (1 - fy) * fz * d[sz] +
+                   fx * (1 - fy) * fz * d[sx + sz] + (1 - fx) * fy * fz * d[sy + sz] + fx * fy * fz * d[sx + sy + sz];
+        }
+    }
     return v;
 }
 

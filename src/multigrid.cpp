@@ -24,16 +24,6 @@ template <int D, class F> void for_each_row(const IVec<D>& res, F&& f) {
     }
 }
 
-// The 1D weight of coarse cell J in the (bi/tri)linear interpolation to fine cell i along one
-// axis of nc coarse cells: 3/4 for i's own block, 1/4 for the next block on i's side; at a
-// domain side that neighbour is the block itself (a mirror: the Neumann wall), so it gets 1.
-inline float weight_1d(int i, int J, int nc) {
-    const int I = i / 2;
-    int nb = I + ((i & 1) ? 1 : -1);
-    if (nb < 0 || nb >= nc) nb = I;
-    return (J == I ? 0.75f : 0.f) + (J == nb ? 0.25f : 0.f);
-}
-
 }  // namespace
 
 template <int D> MultigridPreconditioner<D>::MultigridPreconditioner(const MultigridOptions& options) : opt_(options) {}
@@ -51,7 +41,10 @@ template <int D> void MultigridPreconditioner<D>::build_levels(const IVec<D>& re
         const size_t n = size_t(L.n);
         L.diag.assign(n, 0);
         L.inv_diag.assign(n, 0);
-        for (int a = 0; a < D; ++a) L.up[size_t(a)].assign(n, 0);
+        for (int a = 0; a < D; ++a) {
+            L.up[size_t(a)].assign(n, 0);
+            L.wfar[size_t(a)].assign(n, 0.25f);
+        }
         L.active.assign(n, 0);
         L.x.assign(n, 0);
         L.b.assign(n, 0);
@@ -200,6 +193,7 @@ template <int D> void MultigridPreconditioner<D>::setup(const PoissonSystem<D>& 
     for (Level& L : levels_) {
         for (Index i = 0; i < L.n; ++i) L.inv_diag[size_t(i)] = L.active[size_t(i)] ? 1.f / L.diag[size_t(i)] : 0.f;
         find_boundary(L);
+        interpolation_weights(L);
     }
     factor_coarsest();
 }
@@ -268,54 +262,99 @@ template <int D> void MultigridPreconditioner<D>::smooth_boundary(const Level& L
         }
 }
 
-// r_c = P^T r_f: each coarse cell gathers the (up to) 4 fine cells per axis its interpolation
-// weights reach, the weights a product of weight_1d along the axes.
-template <int D> void MultigridPreconditioner<D>::restrict_to(const Level& f, const Level& c) const {
-    for_each_point<D>(c.res, [&](const IVec<D>& C, Index I) {
-        if (!c.active[size_t(I)]) { c.b[size_t(I)] = 0; return; }
-        std::array<std::array<float, 4>, D> w;
-        std::array<std::array<Index, 4>, D> off;
-        std::array<int, D> m;
+// The interpolation weight of the far block along each axis, per fine cell (multigrid.h): 1/4, the
+// (bi/tri)linear weight, scaled down by how much weaker the cell's tie to its neighbour in the far
+// block is than its tie to its sibling. Air next to liquid at 1000:1 then takes its own block's
+// correction, as its pressure is nearly constant and hardly tied to the liquid's.
+template <int D> void MultigridPreconditioner<D>::interpolation_weights(Level& L) const {
+    for_each_point<D>(L.res, [&](const IVec<D>& q, Index i) {
         for (int a = 0; a < D; ++a) {
-            m[size_t(a)] = 0;
-            for (int t = 0; t < 4; ++t) {
-                const int i = 2 * C[a] - 1 + t;
-                if (i < 0 || i >= f.res[a]) continue;
-                const float wt = weight_1d(i, C[a], c.res[a]);
-                if (wt == 0) continue;
-                w[size_t(a)][size_t(m[size_t(a)])] = wt;
-                off[size_t(a)][size_t(m[size_t(a)]++)] = Index(i) * f.stride[size_t(a)];
+            float w = 0.25f;
+            if (opt_.operator_weights && L.active[size_t(i)]) {
+                const Index st = L.stride[size_t(a)];
+                const bool odd = q[a] & 1;
+                // The sibling is the other cell of the block along a; the far neighbour the one beyond.
+                const int sib = odd ? q[a] - 1 : q[a] + 1, far = odd ? q[a] + 1 : q[a] - 1;
+                auto tie = [&](int other) -> float {
+                    if (other < 0 || other >= L.res[a]) return 0.f;
+                    return -(other > q[a] ? L.up[size_t(a)][size_t(i)] : L.up[size_t(a)][size_t(i - st)]);
+                };
+                const float t_sib = tie(sib), t_far = tie(far);
+                if (t_sib > 0) w = 0.25f * std::min(1.f, t_far / t_sib);
             }
+            L.wfar[size_t(a)][size_t(i)] = w;
         }
-        float s = 0;
-        if constexpr (D == 2) {
-            for (int t1 = 0; t1 < m[1]; ++t1) {
-                float row = 0;
-                for (int t0 = 0; t0 < m[0]; ++t0) row += w[0][size_t(t0)] * f.r[size_t(off[1][size_t(t1)] + off[0][size_t(t0)])];
-                s += w[1][size_t(t1)] * row;
-            }
-        } else {
-            for (int t2 = 0; t2 < m[2]; ++t2)
-                for (int t1 = 0; t1 < m[1]; ++t1) {
-                    const Index base = off[2][size_t(t2)] + off[1][size_t(t1)];
-                    float row = 0;
-                    for (int t0 = 0; t0 < m[0]; ++t0) row += w[0][size_t(t0)] * f.r[size_t(base + off[0][size_t(t0)])];
-                    s += w[2][size_t(t2)] * w[1][size_t(t1)] * row;
-                }
-        }
-        c.b[size_t(I)] = s;
     });
 }
 
-// x_f += P x_c: each fine cell interpolates the 2^D coarse cells around it (zero where inactive).
+// r_c = P^T r_f: each coarse cell gathers the (up to) 4 fine cells per axis that its
+// interpolation reaches, with the weights prolong_add gives them. Along an axis a fine cell sees
+// the coarse cell as its own block (weight 1 - w_far), as its far block (w_far), or as both at a
+// domain side (1).
+template <int D> void MultigridPreconditioner<D>::restrict_to(const Level& f, const Level& c) const {
+    for_each_point<D>(c.res, [&](const IVec<D>& C, Index I) {
+        if (!c.active[size_t(I)]) { c.b[size_t(I)] = 0; return; }
+        // Per axis, the fine cells reached, and how much of 1 - w_far (own) and w_far (far) each
+        // takes: (1, 0) own block, (0, 1) far block, (1, 1) both.
+        std::array<std::array<Index, 4>, D> off;
+        std::array<std::array<float, 4>, D> k_own, k_far;
+        std::array<int, D> m;
+        for (int a = 0; a < D; ++a) {
+            int n = 0;
+            for (int t = 0; t < 4; ++t) {
+                const int q = 2 * C[a] - 1 + t;
+                if (q < 0 || q >= f.res[a]) continue;
+                const int own = q / 2;
+                int nb = own + ((q & 1) ? 1 : -1);
+                if (nb < 0 || nb >= c.res[a]) nb = own;
+                const bool is_own = own == C[a], is_far = nb == C[a];
+                if (!is_own && !is_far) continue;
+                off[size_t(a)][size_t(n)] = Index(q) * f.stride[size_t(a)];
+                k_own[size_t(a)][size_t(n)] = is_own ? 1.f : 0.f;
+                k_far[size_t(a)][size_t(n)] = (is_far ? 1.f : 0.f) - (is_own ? 1.f : 0.f);  // w = k_own + k_far w_far
+                ++n;
+            }
+            m[size_t(a)] = n;
+        }
+        float s = 0;
+        if constexpr (D == 2) {
+            const float* w0 = f.wfar[0].data();
+            const float* w1 = f.wfar[1].data();
+            for (int t1 = 0; t1 < m[1]; ++t1)
+                for (int t0 = 0; t0 < m[0]; ++t0) {
+                    const size_t i = size_t(off[1][size_t(t1)] + off[0][size_t(t0)]);
+                    s += (k_own[0][size_t(t0)] + k_far[0][size_t(t0)] * w0[i]) *
+                         (k_own[1][size_t(t1)] + k_far[1][size_t(t1)] * w1[i]) * f.r[i];
+                }
+        } else {
+            const float* w0 = f.wfar[0].data();
+            const float* w1 = f.wfar[1].data();
+            const float* w2 = f.wfar[2].data();
+            for (int t2 = 0; t2 < m[2]; ++t2)
+                for (int t1 = 0; t1 < m[1]; ++t1)
+                    for (int t0 = 0; t0 < m[0]; ++t0) {
+                        const size_t i = size_t(off[2][size_t(t2)] + off[1][size_t(t1)] + off[0][size_t(t0)]);
+                        s += (k_own[0][size_t(t0)] + k_far[0][size_t(t0)] * w0[i]) *
+                             (k_own[1][size_t(t1)] + k_far[1][size_t(t1)] * w1[i]) *
+                             (k_own[2][size_t(t2)] + k_far[2][size_t(t2)] * w2[i]) * f.r[i];
+                    }
+        }
+        c.b[size_t(I)] = s;  // inactive fine cells hold r = 0
+    });
+}
+
+// x_f += P x_c: each fine cell interpolates the 2^D coarse cells around it (zero where inactive),
+// 1 - w_far and w_far along each axis.
 template <int D> void MultigridPreconditioner<D>::prolong_add(const Level& c, const Level& f) const {
     for_each_point<D>(f.res, [&](const IVec<D>& q, Index i) {
         if (!f.active[size_t(i)]) return;
         IVec<D> own, nb;
+        float wf[D];
         for (int a = 0; a < D; ++a) {
             own[a] = q[a] / 2;
             nb[a] = own[a] + ((q[a] & 1) ? 1 : -1);
             if (nb[a] < 0 || nb[a] >= c.res[a]) nb[a] = own[a];
+            wf[a] = f.wfar[size_t(a)][size_t(i)];
         }
         float s = 0;
         for (int k = 0; k < DimTraits<D>::n_corners; ++k) {
@@ -323,7 +362,7 @@ template <int D> void MultigridPreconditioner<D>::prolong_add(const Level& c, co
             Index I = 0;
             for (int a = 0; a < D; ++a) {
                 const bool far = (k >> a) & 1;
-                w *= far ? 0.25f : 0.75f;
+                w *= far ? wf[a] : 1 - wf[a];
                 I += Index(far ? nb[a] : own[a]) * c.stride[size_t(a)];
             }
             s += w * c.x[size_t(I)];  // inactive coarse cells hold x = 0

@@ -35,6 +35,7 @@ struct MultigridOptions {
     int pre_sweeps = 3;
     int boundary_sweeps = 2;   // extra sweeps on the cells next to a Dirichlet face or coefficient jump
     int coarsest_cells = 256;  // a level with at most this many cells is solved exactly
+    bool operator_weights = true;  // interpolation weights from the couplings (false: plain bilinear)
 };
 
 template <int D> class MultigridPreconditioner final : public Preconditioner<D> {
@@ -53,6 +54,7 @@ private:
         std::array<Index, D> stride{};
         std::vector<float> diag, inv_diag;
         std::array<std::vector<float>, D> up;  // coupling of cell c with c + e_a, stored at c (0 at the top side)
+        std::array<std::vector<float>, D> wfar; // per cell: interpolation weight of the far block along a
         std::vector<char> active;              // an unknown with a positive diagonal
         std::vector<Index> boundary;           // cells that get the extra sweeps
         mutable std::vector<float> x, b, r;
@@ -62,6 +64,7 @@ private:
     void load_finest(const PoissonSystem<D>& A);
     void coarsen(const Level& f, Level& c) const;
     void find_boundary(Level& L) const;
+    void interpolation_weights(Level& L) const;
     void factor_coarsest();
     void smooth(const Level& L, int color) const;
     void smooth_boundary(const Level& L, bool forward) const;

@@ -74,13 +74,18 @@ template <int D> void ParticleLevelSet<D>::seed(const CellField<D>& phi) {
 
 template <int D> void ParticleLevelSet<D>::advect(const FaceField<D>& u, Real dt) {
     const GridShape<D>& g = u.shape;
+    const Vec<D> lo = g.origin.array() + 1e-9, hi = (g.origin + g.size()).array() - 1e-9;
+    auto clamp = [&](Vec<D> x) {  // clamp_to_domain with the bounds computed once
+        for (int a = 0; a < D; ++a) x[a] = std::isfinite(x[a]) ? std::clamp(x[a], lo[a], hi[a]) : g.origin[a];
+        return x;
+    };
 #pragma omp parallel for schedule(static)
     for (Index p = 0; p < Index(x_.size()); ++p) {
         // Shu-Osher TVD RK3 (Enright et al. advect particles at third order).
         const Vec<D> x0 = x_[size_t(p)];
-        const Vec<D> x1 = clamp_to_domain(g, Vec<D>(x0 + dt * sample_velocity(u, x0)));
-        const Vec<D> x2 = clamp_to_domain(g, Vec<D>(0.75 * x0 + 0.25 * (x1 + dt * sample_velocity(u, x1))));
-        x_[size_t(p)] = clamp_to_domain(g, Vec<D>(x0 / 3 + 2.0 / 3 * (x2 + dt * sample_velocity(u, x2))));
+        const Vec<D> x1 = clamp(Vec<D>(x0 + dt * sample_velocity(u, x0)));
+        const Vec<D> x2 = clamp(Vec<D>(0.75 * x0 + 0.25 * (x1 + dt * sample_velocity(u, x1))));
+        x_[size_t(p)] = clamp(Vec<D>(x0 / 3 + 2.0 / 3 * (x2 + dt * sample_velocity(u, x2))));
     }
 }
 

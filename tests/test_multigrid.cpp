@@ -136,10 +136,6 @@ TEST_CASE_TEMPLATE("multigrid PCG: iterations to 1e-6 stay low and barely grow w
                      << " at " << 2 * n);
         REQUIRE(s1.r.converged);
         REQUIRE(s2.r.converged);
-        // The goals are the free surface in both dimensions and two-phase in 2D. Two-phase in
-        // 3D grows more (10 -> 16 and 21 -> 30 from 32^3 to 64^3, docs/performance.md): it is
-        // reported, and beats MIC(0) in the test above, but it is not held to these bounds.
-        if (D == 3 && c != Case::FreeSurface) continue;
         const int bound = c == Case::FreeSurface ? 12 : c == Case::TwoPhase ? 15 : 20;
         CHECK(s2.r.iters <= bound);
         CHECK(Real(s2.r.iters) <= std::max(1.3 * s1.r.iters, s1.r.iters + 2.0));
