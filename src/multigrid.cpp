@@ -193,52 +193,88 @@ template <int D> void MultigridPreconditioner<D>::setup(const PoissonSystem<D>& 
     for (Level& L : levels_) {
         for (Index i = 0; i < L.n; ++i) L.inv_diag[size_t(i)] = L.active[size_t(i)] ? 1.f / L.diag[size_t(i)] : 0.f;
         find_boundary(L);
+        find_spans(L);
         interpolation_weights(L);
     }
     factor_coarsest();
 }
 
+// y = b - (A - D) x over the cells [lo, hi) of one row, contiguous so that it vectorizes: the
+// couplings are zero at the domain sides and at inactive cells, so no cell needs a test, and the
+// row's neighbours along the other axes exist when the row does not lie on a side. y is indexed
+// like x (base + i).
+template <int D>
+inline void off_diagonal_row(const std::array<std::vector<float>, D>& up, const std::array<Index, D>& stride,
+                             const IVec<D>& res, const IVec<D>& c, Index base, int lo, int hi, const float* __restrict x,
+                             const float* __restrict b, float* __restrict y) {
+    const int nx = res[0];
+    const float* u0 = up[0].data() + base;
+    const float* xr = x + base;
+    const float* br = b + base;
+    float* yr = y + base;
+    // Along x: the first cell has no left neighbour and the last no right one.
+    const int i0 = std::max(lo, 1), i1 = std::min(hi, nx - 1);
+    if (lo == 0) yr[0] = br[0] - (nx > 1 ? u0[0] * xr[1] : 0.f);
+    for (int i = i0; i < i1; ++i) yr[i] = br[i] - u0[i - 1] * xr[i - 1] - u0[i] * xr[i + 1];
+    if (hi == nx && nx > 1) yr[nx - 1] = br[nx - 1] - u0[nx - 2] * xr[nx - 2];
+    for (int a = 1; a < D; ++a) {
+        const Index st = stride[size_t(a)];
+        const float* ua = up[size_t(a)].data() + base;
+        if (c[a] > 0)
+            for (int i = lo; i < hi; ++i) yr[i] -= ua[i - st] * xr[i - st];
+        if (c[a] + 1 < res[a])
+            for (int i = lo; i < hi; ++i) yr[i] -= ua[i] * xr[i + st];
+    }
+}
+
+// The active cells of each row lie in [span.first, span.second) (an empty span: none), so the
+// kernels skip the air of a free surface; r is zero outside the spans from here on.
+template <int D> void MultigridPreconditioner<D>::find_spans(Level& L) const {
+    const int nx = L.res[0];
+    const Index rows = L.n / nx;
+    L.span.assign(size_t(rows), {0, 0});
+#pragma omp parallel for schedule(static)
+    for (Index row = 0; row < rows; ++row) {
+        const char* act = L.active.data() + row * nx;
+        int lo = 0, hi = nx;
+        while (lo < nx && !act[lo]) ++lo;
+        while (hi > lo && !act[hi - 1]) --hi;
+        L.span[size_t(row)] = {lo, hi};
+    }
+    std::fill(L.r.begin(), L.r.end(), 0.f);
+}
+
 // One Gauss-Seidel half-sweep over the cells of one colour ((sum of coordinates) % 2 == color).
 // Cells of one colour only read the other, so the rows run in parallel with the same result.
+// Each row computes the update of all its cells (vectorized) into r, then keeps its colour's; the
+// discarded half reads cells that other rows are writing, and none of it is used.
 template <int D> void MultigridPreconditioner<D>::smooth(const Level& L, int color) const {
     const int nx = L.res[0];
+    float* x = L.x.data();
+    float* t = L.r.data();  // scratch: the residual is computed afresh after smoothing
     for_each_row<D>(L.res, [&](Index row, const IVec<D>& c) {
+        const auto [lo, hi] = L.span[size_t(row)];
+        if (lo >= hi) return;
         int parity = color;
         for (int a = 1; a < D; ++a) parity += c[a];
         const Index base = row * nx;
-        for (int i = parity & 1; i < nx; i += 2) {
-            const Index q = base + i;
-            if (!L.active[size_t(q)]) continue;
-            float s = L.b[size_t(q)];
-            if (i > 0) s -= L.up[0][size_t(q - 1)] * L.x[size_t(q - 1)];
-            if (i + 1 < nx) s -= L.up[0][size_t(q)] * L.x[size_t(q + 1)];
-            for (int a = 1; a < D; ++a) {
-                const Index st = L.stride[size_t(a)];
-                if (c[a] > 0) s -= L.up[size_t(a)][size_t(q - st)] * L.x[size_t(q - st)];
-                if (c[a] + 1 < L.res[a]) s -= L.up[size_t(a)][size_t(q)] * L.x[size_t(q + st)];
-            }
-            L.x[size_t(q)] = s * L.inv_diag[size_t(q)];
-        }
+        off_diagonal_row<D>(L.up, L.stride, L.res, c, base, lo, hi, x, L.b.data(), t);
+        const float* inv = L.inv_diag.data() + base;
+        for (int i = lo + ((lo + parity) & 1); i < hi; i += 2) x[base + i] = t[base + i] * inv[i];  // 0 where inactive
     });
 }
 
 template <int D> void MultigridPreconditioner<D>::residual(const Level& L) const {
     const int nx = L.res[0];
     for_each_row<D>(L.res, [&](Index row, const IVec<D>& c) {
+        const auto [lo, hi] = L.span[size_t(row)];
+        if (lo >= hi) return;
         const Index base = row * nx;
-        for (int i = 0; i < nx; ++i) {
-            const Index q = base + i;
-            if (!L.active[size_t(q)]) { L.r[size_t(q)] = 0; continue; }
-            float s = L.b[size_t(q)] - L.diag[size_t(q)] * L.x[size_t(q)];
-            if (i > 0) s -= L.up[0][size_t(q - 1)] * L.x[size_t(q - 1)];
-            if (i + 1 < nx) s -= L.up[0][size_t(q)] * L.x[size_t(q + 1)];
-            for (int a = 1; a < D; ++a) {
-                const Index st = L.stride[size_t(a)];
-                if (c[a] > 0) s -= L.up[size_t(a)][size_t(q - st)] * L.x[size_t(q - st)];
-                if (c[a] + 1 < L.res[a]) s -= L.up[size_t(a)][size_t(q)] * L.x[size_t(q + st)];
-            }
-            L.r[size_t(q)] = s;
-        }
+        off_diagonal_row<D>(L.up, L.stride, L.res, c, base, lo, hi, L.x.data(), L.b.data(), L.r.data());
+        float* r = L.r.data() + base;
+        const float* d = L.diag.data() + base;
+        const float* x = L.x.data() + base;
+        for (int i = lo; i < hi; ++i) r[i] -= d[i] * x[i];  // 0 where inactive: b, x, d and couplings are
     });
 }
 
@@ -287,60 +323,60 @@ template <int D> void MultigridPreconditioner<D>::interpolation_weights(Level& L
     });
 }
 
-// r_c = P^T r_f: each coarse cell gathers the (up to) 4 fine cells per axis that its
-// interpolation reaches, with the weights prolong_add gives them. Along an axis a fine cell sees
-// the coarse cell as its own block (weight 1 - w_far), as its far block (w_far), or as both at a
-// domain side (1).
+// r_c = P^T r_f, as a scatter: each active fine cell adds its residual, times the weights
+// prolong_add gives it, to the 2^D coarse cells it interpolates from. A fine cell of coarse slab
+// K (along the slowest axis) writes to slabs K - 1..K + 1, so the slabs run in three rounds
+// (K mod 3), each in parallel; every coarse cell then sums its terms in the same order whatever
+// the thread count.
 template <int D> void MultigridPreconditioner<D>::restrict_to(const Level& f, const Level& c) const {
-    for_each_point<D>(c.res, [&](const IVec<D>& C, Index I) {
-        if (!c.active[size_t(I)]) { c.b[size_t(I)] = 0; return; }
-        // Per axis, the fine cells reached, and how much of 1 - w_far (own) and w_far (far) each
-        // takes: (1, 0) own block, (0, 1) far block, (1, 1) both.
-        std::array<std::array<Index, 4>, D> off;
-        std::array<std::array<float, 4>, D> k_own, k_far;
-        std::array<int, D> m;
-        for (int a = 0; a < D; ++a) {
-            int n = 0;
-            for (int t = 0; t < 4; ++t) {
-                const int q = 2 * C[a] - 1 + t;
-                if (q < 0 || q >= f.res[a]) continue;
-                const int own = q / 2;
-                int nb = own + ((q & 1) ? 1 : -1);
-                if (nb < 0 || nb >= c.res[a]) nb = own;
-                const bool is_own = own == C[a], is_far = nb == C[a];
-                if (!is_own && !is_far) continue;
-                off[size_t(a)][size_t(n)] = Index(q) * f.stride[size_t(a)];
-                k_own[size_t(a)][size_t(n)] = is_own ? 1.f : 0.f;
-                k_far[size_t(a)][size_t(n)] = (is_far ? 1.f : 0.f) - (is_own ? 1.f : 0.f);  // w = k_own + k_far w_far
-                ++n;
-            }
-            m[size_t(a)] = n;
-        }
-        float s = 0;
-        if constexpr (D == 2) {
-            const float* w0 = f.wfar[0].data();
-            const float* w1 = f.wfar[1].data();
-            for (int t1 = 0; t1 < m[1]; ++t1)
-                for (int t0 = 0; t0 < m[0]; ++t0) {
-                    const size_t i = size_t(off[1][size_t(t1)] + off[0][size_t(t0)]);
-                    s += (k_own[0][size_t(t0)] + k_far[0][size_t(t0)] * w0[i]) *
-                         (k_own[1][size_t(t1)] + k_far[1][size_t(t1)] * w1[i]) * f.r[i];
-                }
-        } else {
-            const float* w0 = f.wfar[0].data();
-            const float* w1 = f.wfar[1].data();
-            const float* w2 = f.wfar[2].data();
-            for (int t2 = 0; t2 < m[2]; ++t2)
-                for (int t1 = 0; t1 < m[1]; ++t1)
-                    for (int t0 = 0; t0 < m[0]; ++t0) {
-                        const size_t i = size_t(off[2][size_t(t2)] + off[1][size_t(t1)] + off[0][size_t(t0)]);
-                        s += (k_own[0][size_t(t0)] + k_far[0][size_t(t0)] * w0[i]) *
-                             (k_own[1][size_t(t1)] + k_far[1][size_t(t1)] * w1[i]) *
-                             (k_own[2][size_t(t2)] + k_far[2][size_t(t2)] * w2[i]) * f.r[i];
+    std::fill(c.b.begin(), c.b.end(), 0.f);
+    constexpr int top = D - 1;
+    const int slabs = c.res[top];
+    const Index fine_slab = f.stride[size_t(top)];  // fine cells in one fine slab
+    for (int round = 0; round < 3; ++round) {
+#pragma omp parallel for schedule(static)
+        for (int K = round; K < slabs; K += 3) {
+            for (int qz = 2 * K; qz < std::min(2 * K + 2, f.res[top]); ++qz) {
+                IVec<D> q = IVec<D>::Zero();
+                q[top] = qz;
+                for (Index j = 0; j < fine_slab; ++j) {
+                    const Index i = Index(qz) * fine_slab + j;
+                    if (j > 0)
+                        for (int a = 0; a < top; ++a) {  // odometer over the slab's axes
+                            if (++q[a] < f.res[a]) break;
+                            q[a] = 0;
+                        }
+                    const float r = f.r[size_t(i)];
+                    if (r == 0 || !f.active[size_t(i)]) continue;
+                    Index own_i = 0, step[D];
+                    float w_own[D], w_far[D];
+                    for (int a = 0; a < D; ++a) {
+                        const int own = q[a] / 2;
+                        int nb = own + ((q[a] & 1) ? 1 : -1);
+                        if (nb < 0 || nb >= c.res[a]) nb = own;
+                        own_i += Index(own) * c.stride[size_t(a)];
+                        step[a] = Index(nb - own) * c.stride[size_t(a)];
+                        w_far[a] = f.wfar[size_t(a)][size_t(i)];
+                        w_own[a] = 1 - w_far[a];
                     }
+                    for (int k = 0; k < DimTraits<D>::n_corners; ++k) {
+                        float w = r;
+                        Index I = own_i;
+                        for (int a = 0; a < D; ++a) {
+                            const bool far = (k >> a) & 1;
+                            w *= far ? w_far[a] : w_own[a];
+                            I += far ? step[a] : 0;
+                        }
+                        c.b[size_t(I)] += w;
+                    }
+                }
+            }
         }
-        c.b[size_t(I)] = s;  // inactive fine cells hold r = 0
-    });
+    }
+    // Inactive coarse cells carry no unknown (prolong_add reads x = 0 there): their b stays 0.
+#pragma omp parallel for schedule(static)
+    for (Index I = 0; I < c.n; ++I)
+        if (!c.active[size_t(I)]) c.b[size_t(I)] = 0;
 }
 
 // x_f += P x_c: each fine cell interpolates the 2^D coarse cells around it (zero where inactive),

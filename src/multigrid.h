@@ -24,6 +24,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <utility>
 #include <vector>
 
 namespace aq {
@@ -32,7 +33,7 @@ struct MultigridOptions {
     // Symmetric red-black Gauss-Seidel sweeps before / after the coarse correction: 3 cost the
     // same time to a solution as 2 (fewer iterations: 16 against 22 on bub2d_256, 6 against 7 on
     // fs3d_64; docs/performance.md).
-    int pre_sweeps = 3;
+    int pre_sweeps = 4;
     int boundary_sweeps = 2;   // extra sweeps on the cells next to a Dirichlet face or coefficient jump
     int coarsest_cells = 256;  // a level with at most this many cells is solved exactly
     bool operator_weights = true;  // interpolation weights from the couplings (false: plain bilinear)
@@ -57,6 +58,7 @@ private:
         std::array<std::vector<float>, D> wfar; // per cell: interpolation weight of the far block along a
         std::vector<char> active;              // an unknown with a positive diagonal
         std::vector<Index> boundary;           // cells that get the extra sweeps
+        std::vector<std::pair<int, int>> span; // per row (along x): the range that holds its active cells
         mutable std::vector<float> x, b, r;
     };
 
@@ -65,6 +67,7 @@ private:
     void coarsen(const Level& f, Level& c) const;
     void find_boundary(Level& L) const;
     void interpolation_weights(Level& L) const;
+    void find_spans(Level& L) const;
     void factor_coarsest();
     void smooth(const Level& L, int color) const;
     void smooth_boundary(const Level& L, bool forward) const;

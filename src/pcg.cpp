@@ -6,18 +6,30 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <utility>
 
 namespace aq {
 
 namespace {
 
-template <int D> Real dot(const PoissonSystem<D>& A, const std::vector<Real>& x, const std::vector<Real>& y) {
-    const std::vector<char>& unk = A.unknown();
+// The CG vectors are zero off the unknowns by construction (b, A x and both preconditioners'
+// outputs are), so the kernels run over every entry without a test.
+Real dot(const std::vector<Real>& x, const std::vector<Real>& y) {
     Real s = 0;
 #pragma omp parallel for reduction(+ : s) schedule(static)
-    for (Index i = 0; i < Index(x.size()); ++i)
-        if (unk[size_t(i)]) s += x[size_t(i)] * y[size_t(i)];
+    for (Index i = 0; i < Index(x.size()); ++i) s += x[size_t(i)] * y[size_t(i)];
     return s;
+}
+
+// Two dot products with x in one pass.
+std::pair<Real, Real> dot2(const std::vector<Real>& x, const std::vector<Real>& y, const std::vector<Real>& w) {
+    Real s = 0, t = 0;
+#pragma omp parallel for reduction(+ : s, t) schedule(static)
+    for (Index i = 0; i < Index(x.size()); ++i) {
+        s += x[size_t(i)] * y[size_t(i)];
+        t += x[size_t(i)] * w[size_t(i)];
+    }
+    return {s, t};
 }
 
 Real max_abs(const std::vector<Real>& x) {
@@ -27,10 +39,16 @@ Real max_abs(const std::vector<Real>& x) {
     return m;
 }
 
-// y += alpha x over every entry (entries off the unknowns stay zero on both sides).
-void axpy(Real alpha, const std::vector<Real>& x, std::vector<Real>& y) {
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < Index(x.size()); ++i) y[size_t(i)] += alpha * x[size_t(i)];
+// x += alpha s, r -= alpha q, and max |r|, in one pass.
+Real update_x_r(Real alpha, const std::vector<Real>& s, const std::vector<Real>& q, std::vector<Real>& x, std::vector<Real>& r) {
+    Real m = 0;
+#pragma omp parallel for reduction(max : m) schedule(static)
+    for (Index i = 0; i < Index(x.size()); ++i) {
+        x[size_t(i)] += alpha * s[size_t(i)];
+        r[size_t(i)] -= alpha * q[size_t(i)];
+        m = std::max(m, std::abs(r[size_t(i)]));
+    }
+    return m;
 }
 
 }  // namespace
@@ -136,26 +154,25 @@ template <int D> SolveResult PcgSolver<D>::solve(const PoissonSystem<D>& A, std:
     res.ms_setup = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     precondition(r_, z_);
     s_ = z_;
-    Real rho = dot(A, z_, r_);
+    Real rho = dot(z_, r_);
     for (res.iters = 1; res.iters <= max_iters; ++res.iters) {
         A.apply(s_, q_);
-        const Real sq = dot(A, s_, q_);
+        const Real sq = dot(s_, q_);
         if (!(sq > 0)) break;  // breakdown: not positive definite on this subspace
         const Real alpha = rho / sq;
-        axpy(alpha, s_, x);
-        axpy(-alpha, q_, r_);
-        res.residual = max_abs(r_) / b_norm;
-        if (res.residual <= tol) { res.converged = true; return res; }
+        res.residual = update_x_r(alpha, s_, q_, x, r_) / b_norm;
+        if (res.residual <= tol) break;
         precondition(r_, z_);
         // Polak-Ribiere's beta (flexible CG), z.(r - r_old) / rho = -alpha z.q / rho: the float
         // V-cycle is linear only up to round-off, and this form keeps CG's convergence when the
         // preconditioner varies that little (Notay 2000); for a fixed one it equals z.r / rho.
-        const Real rho_new = dot(A, z_, r_);
-        const Real beta = -alpha * dot(A, z_, q_) / rho;
+        const auto [rho_new, zq] = dot2(z_, r_, q_);
+        const Real beta = -alpha * zq / rho;
         rho = rho_new;
 #pragma omp parallel for schedule(static)
         for (Index i = 0; i < Index(n); ++i) s_[size_t(i)] = z_[size_t(i)] + beta * s_[size_t(i)];
     }
+    if (res.residual <= tol) res.converged = true;
     res.iters = std::min(res.iters, max_iters);
     return res;
 }
