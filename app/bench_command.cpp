@@ -67,21 +67,23 @@ struct CaseSpec {
     int dim;
     int res;
     const char* scene;   // nullptr: a solve-only case (fs3d_256)
-    int steps;
+    double sim_time;     // s: the short run covers this much simulated time, so that the systems
+                         // compared across resolutions are the same physical state
+    int max_steps;       // and at most this many steps
     bool quick;
     bool eigen;          // run Eigen's IC-CG baseline
 };
 
 const std::vector<CaseSpec>& cases() {
     static const std::vector<CaseSpec> list{
-        {"fs2d_256", 2, 256, k_demo_scene_2d, 30, true, true},
-        {"fs2d_512", 2, 512, k_demo_scene_2d, 12, false, true},
-        {"tp2d_256", 2, 256, k_pool_scene, 20, true, true},
-        {"tp2d_512", 2, 512, k_pool_scene, 10, false, true},
-        {"bub2d_256", 2, 256, k_bubble_scene, 20, true, true},
-        {"fs3d_64", 3, 64, k_demo_scene_3d, 10, true, true},
-        {"fs3d_128", 3, 128, k_demo_scene_3d, 5, false, true},
-        {"fs3d_256", 3, 256, nullptr, 0, false, false},
+        {"fs2d_256", 2, 256, k_demo_scene_2d, 0.1, 60, true, true},
+        {"fs2d_512", 2, 512, k_demo_scene_2d, 0.1, 60, false, true},
+        {"tp2d_256", 2, 256, k_pool_scene, 0.1, 60, true, true},
+        {"tp2d_512", 2, 512, k_pool_scene, 0.1, 60, false, true},
+        {"bub2d_256", 2, 256, k_bubble_scene, 0.1, 60, true, true},
+        {"fs3d_64", 3, 64, k_demo_scene_3d, 0.1, 30, true, true},
+        {"fs3d_128", 3, 128, k_demo_scene_3d, 0.1, 30, false, true},
+        {"fs3d_256", 3, 256, nullptr, 0, 0, false, false},
     };
     return list;
 }
@@ -258,7 +260,7 @@ template <int D> bool run_step_case(const CaseSpec& spec, nlohmann::json& out) {
     out["ms_scene_setup"] = ms_since(t0);
     out["model"] = model_name(scene.part<D>().params.fluid.model);
     std::vector<double> total, advect, reinit, control, solve, iters;
-    while (int(session.metrics().size()) < spec.steps) {
+    while (session.time() < spec.sim_time - 1e-12 && int(session.metrics().size()) < spec.max_steps) {
         session.step();
         const StepMetrics& m = session.metrics().back();
         total.push_back(m.ms_total);
@@ -271,6 +273,7 @@ template <int D> bool run_step_case(const CaseSpec& spec, nlohmann::json& out) {
     }
     const double t = median(total);
     out["steps"] = total.size();
+    out["sim_time"] = session.time();
     out["ms_per_step"] = t;
     out["phases_ms"] = {{"advect", median(advect)}, {"reinit", median(reinit)}, {"control", median(control)},
                         {"solve", median(solve)},

@@ -14,12 +14,45 @@ template <int D> Vec<D> trace_back(const FaceField<D>& u, const Vec<D>& x, Real 
     return x - dt * sample_velocity(u, mid);
 }
 
+namespace {
+
+// The midpoint rule from a point whose velocity v0 is known exactly.
+template <int D> Vec<D> trace_back_from(const FaceField<D>& u, const Vec<D>& x, const Vec<D>& v0, Real dt) {
+    return x - dt * sample_velocity(u, Vec<D>(x - 0.5 * dt * v0));
+}
+
+// What sample_velocity gives at a cell centre, without the interpolation: the mean of the two
+// faces along each axis.
+template <int D> Vec<D> velocity_at_cell(const FaceField<D>& u, const IVec<D>& c) {
+    Vec<D> v;
+    for (int a = 0; a < D; ++a) v[a] = 0.5 * (u(a, c) + u(a, c + unit<D>(a)));
+    return v;
+}
+
+// What sample_velocity gives at the centre of face (a, c): its own value along a, and along each
+// other axis b the mean of the four b-faces around it (two at a domain side, where the
+// interpolation clamps).
+template <int D> Vec<D> velocity_at_face(const FaceField<D>& u, int a, const IVec<D>& c) {
+    const GridShape<D>& g = u.shape;
+    Vec<D> v;
+    for (int b = 0; b < D; ++b) {
+        if (b == a) { v[b] = u(a, c); continue; }
+        IVec<D> lo = c, hi = c;
+        lo[a] = std::max(c[a] - 1, 0);
+        hi[a] = std::min(c[a], g.res[a] - 1);
+        v[b] = 0.25 * (u(b, lo) + u(b, IVec<D>(lo + unit<D>(b))) + u(b, hi) + u(b, IVec<D>(hi + unit<D>(b))));
+    }
+    return v;
+}
+
+}  // namespace
+
 template <int D> void advect_scalar(const CellField<D>& q, const FaceField<D>& u, Real dt, bool cubic, CellField<D>& q_new) {
     const GridShape<D>& g = q.shape;
     q_new.shape = g;
     q_new.data.resize(q.data.size());
     for_each_cell(g, [&](const IVec<D>& c, Index i) {
-        const Vec<D> x0 = trace_back(u, g.cell_center(c), dt);
+        const Vec<D> x0 = trace_back_from(u, g.cell_center(c), velocity_at_cell(u, c), dt);
         q_new[i] = cubic ? sample_cubic(q, x0) : sample(q, x0);
     });
 }
@@ -50,7 +83,7 @@ template <int D> void advect_velocity(const FaceField<D>& u, Real dt, bool cubic
     u_new = FaceField<D>(g);
     for (int a = 0; a < D; ++a) {
         for_each_face(g, a, [&](const IVec<D>& c, Index i) {
-            const Vec<D> x0 = trace_back(u, g.face_center(a, c), dt);
+            const Vec<D> x0 = trace_back_from(u, g.face_center(a, c), velocity_at_face(u, a, c), dt);
             u_new.u[a][size_t(i)] = cubic ? sample_face_cubic(u, a, x0) : sample_face(u, a, x0);
         });
     }

@@ -43,9 +43,22 @@ void extrapolate_faces(FaceField<D>& u, const CellField<D>& phi, std::array<std:
         const std::vector<char> given = valid[a];
         std::vector<char>& known = valid[a];
         std::vector<Real>& ua = u.u[a];
+        // The sweeps only ever change the faces to fill (not given, within the band), so they run
+        // over the box that holds those: the same result as sweeping everything, at a fraction
+        // of the cost where the liquid fills part of the domain (the 3D dam break: a sixth).
+        IVec<D> box_lo = fr, box_hi = IVec<D>::Constant(-1);
+        for_each_point_swept<D>(fr, 0, [&](const IVec<D>& c, Index i) {
+            if (given[size_t(i)] || !(pf[size_t(i)] < band)) return;
+            box_lo = box_lo.cwiseMin(c);
+            box_hi = box_hi.cwiseMax(c);
+        });
+        if ((box_hi.array() < box_lo.array()).any()) continue;  // nothing to fill along this axis
+        const IVec<D> box = box_hi - box_lo + IVec<D>::Ones();
         for (int round = 0; round < n_rounds; ++round) {
             for (int dirs = 0; dirs < DimTraits<D>::n_corners; ++dirs) {
-                for_each_point_swept<D>(fr, dirs, [&](const IVec<D>& c, Index i) {
+                for_each_point_swept<D>(box, dirs, [&](const IVec<D>& cb, Index) {
+                    const IVec<D> c = cb + box_lo;
+                    const Index i = GridShape<D>::flat(fr, c);
                     if (given[size_t(i)] || !(pf[size_t(i)] < band)) return;
                     Real sum_w = 0, sum_wu = 0;
                     for (int b = 0; b < D; ++b) {

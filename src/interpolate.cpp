@@ -23,68 +23,106 @@ template <int D> void locate(const IVec<D>& res, const Vec<D>& g, IVec<D>& base,
     }
 }
 
-inline Real catmull_rom(Real p0, Real p1, Real p2, Real p3, Real t) {
+
+}  // namespace
+
+namespace {
+
+// Multilinear interpolation of data (resolution res) at grid coordinates g, the corners written
+// out: this is the innermost operation of every back-trace and particle step (docs/performance.md).
+template <int D> Real linear_at(const Real* data, const IVec<D>& res, const Real* g) {
+    Index i0 = 0, s = 1, stride[D];
+    Real f[D];
+    for (int a = 0; a < D; ++a) {
+        const int r = res[a];
+        // A non-finite coordinate (a diverged velocity) samples the first point instead of reading
+        // out of bounds; the step's finiteness check then reports the divergence. After the clamp
+        // x >= 0, so truncation is the floor (std::floor is a libm call on baseline x86-64).
+        const Real x = std::isfinite(g[a]) ? std::clamp(g[a], Real(0), Real(r - 1)) : Real(0);
+        const int i = std::min(int(x), std::max(r - 2, 0));
+        f[a] = r > 1 ? x - i : 0;
+        stride[a] = r > 1 ? s : 0;  // an axis of one sample has no upper neighbour
+        i0 += Index(i) * s;
+        s *= r;
+    }
+    const Real* d = data + i0;
+    if constexpr (D == 2) {
+        const Index sx = stride[0], sy = stride[1];
+        return (1 - f[0]) * (1 - f[1]) * d[0] + f[0] * (1 - f[1]) * d[sx] + (1 - f[0]) * f[1] * d[sy] +
+               f[0] * f[1] * d[sx + sy];
+    } else {
+        const Index sx = stride[0], sy = stride[1], sz = stride[2];
+        const Real gx = 1 - f[0], gy = 1 - f[1], gz = 1 - f[2];
+        return gz * (gy * (gx * d[0] + f[0] * d[sx]) + f[1] * (gx * d[sy] + f[0] * d[sx + sy])) +
+               f[2] * (gy * (gx * d[sz] + f[0] * d[sx + sz]) + f[1] * (gx * d[sy + sz] + f[0] * d[sx + sy + sz]));
+    }
+}
+
+// Catmull-Rom weights of the samples at -1, 0, 1, 2 for a fraction t in [0, 1].
+inline void catmull_rom_weights(Real t, Real w[4]) {
     const Real t2 = t * t, t3 = t2 * t;
-    return 0.5 * ((2 * p1) + (-p0 + p2) * t + (2 * p0 - 5 * p1 + 4 * p2 - p3) * t2 + (-p0 + 3 * p1 - 3 * p2 + p3) * t3);
+    w[0] = 0.5 * (-t + 2 * t2 - t3);
+    w[1] = 0.5 * (2 - 5 * t2 + 3 * t3);
+    w[2] = 0.5 * (t + 4 * t2 - 3 * t3);
+    w[3] = 0.5 * (t3 - t2);
 }
 
 }  // namespace
 
 template <int D> Real sample_linear(const std::vector<Real>& data, const IVec<D>& res, const Vec<D>& g) {
-    IVec<D> base;
-    Vec<D> frac;
-    locate<D>(res, g, base, frac);
-    // Corner k's flat index is the base's plus the strides of the axes whose bit is set (an axis
-    // of one sample has no upper neighbour and a zero stride).
-    const Index i0 = GridShape<D>::flat(res, base);
-    Index stride[D];
-    Index s = 1;
-    for (int a = 0; a < D; ++a) {
-        stride[a] = res[a] > 1 ? s : 0;
-        s *= res[a];
-    }
-    Real sum = 0;
-    for (int corner = 0; corner < DimTraits<D>::n_corners; ++corner) {
-        Index i = i0;
-        Real w = 1;
-        for (int a = 0; a < D; ++a) {
-            const bool up = (corner >> a) & 1;
-            i += up ? stride[a] : 0;
-            w *= up ? frac[a] : 1 - frac[a];
-        }
-        sum += w * data[size_t(i)];
-    }
-    return sum;
+    Real gc[D];
+    for (int a = 0; a < D; ++a) gc[a] = g[a];
+    return linear_at<D>(data.data(), res, gc);
 }
 
+// Clamped Catmull-Rom: the tensor product of the 1D weights over the 4^D samples around g
+// (indices clamped to the grid), then clamped to the range of the 2^D inner ones.
 template <int D> Real sample_cubic(const std::vector<Real>& data, const IVec<D>& res, const Vec<D>& g) {
     IVec<D> base;
     Vec<D> frac;
     locate<D>(res, g, base, frac);
-    // Reduce one axis at a time: 4^D samples -> 4^(D-1) -> ... -> 1.
-    constexpr int n = D == 2 ? 16 : 64;
-    Real vals[n];
-    Real lo = std::numeric_limits<Real>::max(), hi = -lo;
-    for (int k = 0; k < n; ++k) {
-        IVec<D> c;
-        int rest = k;
-        bool inner = true;
-        for (int a = 0; a < D; ++a) {
-            const int o = rest % 4 - 1;
-            rest /= 4;
-            inner = inner && (o == 0 || o == 1);
-            c[a] = std::clamp(base[a] + o, 0, res[a] - 1);
-        }
-        vals[k] = data[size_t(GridShape<D>::flat(res, c))];
-        if (inner) { lo = std::min(lo, vals[k]); hi = std::max(hi, vals[k]); }
-    }
-    int m = n;
+    Index off[D][4];
+    Real w[D][4];
+    Index s = 1;
     for (int a = 0; a < D; ++a) {
-        m /= 4;
-        for (int k = 0; k < m; ++k)
-            vals[k] = catmull_rom(vals[4 * k], vals[4 * k + 1], vals[4 * k + 2], vals[4 * k + 3], frac[a]);
+        for (int t = 0; t < 4; ++t) off[a][t] = Index(std::clamp(base[a] + t - 1, 0, res[a] - 1)) * s;
+        catmull_rom_weights(frac[a], w[a]);
+        s *= res[a];
     }
-    return std::clamp(vals[0], lo, hi);
+    const Real* d = data.data();
+    Real lo = std::numeric_limits<Real>::max(), hi = -lo, sum = 0;
+    if constexpr (D == 2) {
+        for (int t1 = 0; t1 < 4; ++t1) {
+            Real row = 0;
+            for (int t0 = 0; t0 < 4; ++t0) row += w[0][t0] * d[off[1][t1] + off[0][t0]];
+            sum += w[1][t1] * row;
+        }
+        for (int t1 = 1; t1 < 3; ++t1)
+            for (int t0 = 1; t0 < 3; ++t0) {
+                const Real v = d[off[1][t1] + off[0][t0]];
+                lo = std::min(lo, v);
+                hi = std::max(hi, v);
+            }
+    } else {
+        for (int t2 = 0; t2 < 4; ++t2) {
+            Real plane = 0;
+            for (int t1 = 0; t1 < 4; ++t1) {
+                const Index b = off[2][t2] + off[1][t1];
+                Real row = 0;
+                for (int t0 = 0; t0 < 4; ++t0) row += w[0][t0] * d[b + off[0][t0]];
+                plane += w[1][t1] * row;
+            }
+            sum += w[2][t2] * plane;
+        }
+        for (int t2 = 1; t2 < 3; ++t2)
+            for (int t1 = 1; t1 < 3; ++t1)
+                for (int t0 = 1; t0 < 3; ++t0) {
+                    const Real v = d[off[2][t2] + off[1][t1] + off[0][t0]];
+                    lo = std::min(lo, v);
+                    hi = std::max(hi, v);
+                }
+    }
+    return std::clamp(sum, lo, hi);
 }
 
 namespace {
@@ -222,9 +260,7 @@ template <int D> Real sample_face_cubic(const FaceField<D>& u, int axis, const V
     return sample_cubic<D>(u.u[axis], u.shape.face_res(axis), face_coords(u.shape, axis, x));
 }
 
-// The same as sample_face for each axis, with the grid coordinates computed once and the
-// corner loop unrolled: the particles' RK3 and every back-trace call this, and it is most of
-// the advection's time (docs/performance.md).
+// sample_face for each axis, with the grid coordinates computed once.
 template <int D> Vec<D> sample_velocity(const FaceField<D>& u, const Vec<D>& x) {
     const GridShape<D>& g = u.shape;
     Real gx[D];
@@ -232,30 +268,9 @@ template <int D> Vec<D> sample_velocity(const FaceField<D>& u, const Vec<D>& x) 
     for (int a = 0; a < D; ++a) gx[a] = (x[a] - g.origin[a]) * inv_h - 0.5;
     Vec<D> v;
     for (int a = 0; a < D; ++a) {
-        Index i0 = 0, s = 1, stride[D];
-        Real frac[D];
-        for (int b = 0; b < D; ++b) {
-            const int r = g.res[b] + (b == a);
-            const Real y = b == a ? gx[b] + 0.5 : gx[b];
-            const Real c = std::isfinite(y) ? std::clamp(y, Real(0), Real(r - 1)) : Real(0);
-            const int i = std::min(int(c), std::max(r - 2, 0));
-            frac[b] = r > 1 ? c - i : 0;
-            stride[b] = r > 1 ? s : 0;
-            i0 += Index(i) * s;
-            s *= r;
-        }
-        const Real* d = u.u[a].data() + i0;
-        if constexpr (D == 2) {
-            const Real fx = frac[0], fy = frac[1];
-            v[a] = (1 - fx) * (1 - fy) * d[0] + fx * (1 - fy) * d[stride[0]] + (1 - fx) * fy * d[stride[1]] +
-                   fx * fy * d[stride[0] + stride[1]];
-        } else {
-            const Real fx = frac[0], fy = frac[1], fz = frac[2];
-            const Index sx = stride[0], sy = stride[1], sz = stride[2];
-            v[a] = (1 - fx) * (1 - fy) * (1 - fz) * d[0] + fx * (1 - fy) * (1 - fz) * d[sx] +
-                   (1 - fx) * fy * (1 - fz) * d[sy] + fx * fy * (1 - fz) * d[sx + sy] + (1 - fx) * (1 - fy) * fz * d[sz] +
-                   fx * (1 - fy) * fz * d[sx + sz] + (1 - fx) * fy * fz * d[sy + sz] + fx * fy * fz * d[sx + sy + sz];
-        }
+        Real ga[D];
+        for (int b = 0; b < D; ++b) ga[b] = b == a ? gx[b] + 0.5 : gx[b];
+        v[a] = linear_at<D>(u.u[a].data(), g.face_res(a), ga);
     }
     return v;
 }

@@ -3,24 +3,34 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 
 namespace aq {
+
+namespace {
+
+// v.assign(n, x) with the pages first touched by all threads (the arrays are large in 3D).
+template <class T> void parallel_assign(std::vector<T>& v, size_t n, T x) {
+    v.resize(n);
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < Index(n); ++i) v[size_t(i)] = x;
+}
+
+}  // namespace
 
 template <int D> void PoissonSystem<D>::reset(const GridShape<D>& grid) {
     grid_ = grid;
     for (int a = 0; a < D; ++a) {
         const size_t nf = size_t(grid.n_faces(a));
-        w_[a].assign(nf, 0);
-        jump_[a].assign(nf, 0);
-        couple_[a].assign(nf, 0);
+        parallel_assign(w_[a], nf, Real(0));
+        parallel_assign(jump_[a], nf, Real(0));
+        parallel_assign(couple_[a], nf, Real(0));
     }
     const size_t nc = size_t(grid.n_cells());
-    diag_.assign(nc, 0);
-    b_.assign(nc, 0);
-    unknown_.assign(nc, 0);
-    liquid_.assign(nc, 0);
-    component_.assign(nc, -1);
+    parallel_assign(diag_, nc, Real(0));
+    parallel_assign(b_, nc, Real(0));
+    parallel_assign(unknown_, nc, char(0));
+    parallel_assign(liquid_, nc, char(0));
+    parallel_assign(component_, nc, -1);
     singular_.clear();
     theta_clamps_ = 0;
 }
@@ -32,44 +42,48 @@ void PoissonSystem<D>::assemble_free_surface(const CellField<D>& phi, const Cell
     const GridShape<D>& g = phi.shape;
     reset(g);
     const Real beta = 1 / rho_liquid, h = g.h;
-    n_unknowns_ = 0;
-    for (Index i = 0; i < g.n_cells(); ++i) n_unknowns_ += (unknown_[size_t(i)] = liquid_[size_t(i)] = phi[i] < 0);
+    Index n_unk = 0;
+#pragma omp parallel for reduction(+ : n_unk) schedule(static)
+    for (Index i = 0; i < g.n_cells(); ++i) n_unk += (unknown_[size_t(i)] = liquid_[size_t(i)] = phi[i] < 0);
+    n_unknowns_ = n_unk;
     auto J_at = [&](const IVec<D>& c) { return J ? (*J)(c) : Real(0); };
 
     int clamps = 0;
     for (int a = 0; a < D; ++a) {
-        const IVec<D> fr = g.face_res(a);
-        for (Index f = 0; f < g.n_faces(a); ++f) {
-            const IVec<D> hi = GridShape<D>::unflat(fr, f);
+        for_each_face(g, a, [&](const IVec<D>& hi, Index f) {
             IVec<D> lo = hi;
             lo[a] -= 1;
             const bool lo_in = hi[a] > 0, hi_in = hi[a] < g.res[a];
             if (!lo_in || !hi_in) {
                 // A domain side: a Neumann wall (w = 0), or open air at p = 0 on the face itself.
-                if (walls[a] != WallType::Open) continue;
+                if (walls[a] != WallType::Open) return;
                 const IVec<D> c = lo_in ? lo : hi;
-                if (phi(c) >= 0) continue;
+                if (phi(c) >= 0) return;
                 w_[a][size_t(f)] = beta / (0.5 * h);
                 jump_[a][size_t(f)] = (lo_in ? -1 : 1) * J_at(c);
-                continue;
+                return;
             }
             const Real pl = phi(lo), ph = phi(hi);
             const bool l_liq = pl < 0, h_liq = ph < 0;
-            if (!l_liq && !h_liq) continue;  // air-air: the air velocity is extrapolated, not projected
+            if (!l_liq && !h_liq) return;  // air-air: the air velocity is extrapolated, not projected
             if (l_liq && h_liq) {
                 w_[a][size_t(f)] = beta / h;
                 couple_[a][size_t(f)] = -beta / (h * h);
-                continue;
+                return;
             }
             // One side liquid: the crossing sits at lo + theta h (theta = phi_i / (phi_i - phi_{i+1})).
             const Real theta = pl / (pl - ph);
             const Real J_G = (1 - theta) * J_at(lo) + theta * J_at(hi);
             Real dist = l_liq ? theta : 1 - theta;  // liquid centre to crossing, in cells
-            if (dist < min_theta) { dist = min_theta; ++clamps; }
+            if (dist < min_theta) {
+                dist = min_theta;
+#pragma omp atomic
+                ++clamps;
+            }
             const Real s = l_liq ? -1 : 1;  // s*J_G = p(hi side) - p(lo side) at the crossing
             w_[a][size_t(f)] = beta / (dist * h);
             jump_[a][size_t(f)] = s * J_G;
-        }
+        });
     }
     theta_clamps_ = clamps;
     finish(u_star, dt);
@@ -82,8 +96,11 @@ void PoissonSystem<D>::assemble_two_phase(const CellField<D>& phi, const CellFie
     const GridShape<D>& g = phi.shape;
     reset(g);
     const Real h = g.h, beta_l = 1 / rho_liquid, beta_a = 1 / rho_air;
-    std::fill(unknown_.begin(), unknown_.end(), char(1));
-    for (Index i = 0; i < g.n_cells(); ++i) liquid_[size_t(i)] = phi[i] < 0;
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < g.n_cells(); ++i) {
+        unknown_[size_t(i)] = 1;
+        liquid_[size_t(i)] = phi[i] < 0;
+    }
     n_unknowns_ = g.n_cells();
     auto J_at = [&](const IVec<D>& c) { return J ? (*J)(c) : Real(0); };
     auto beta_of = [&](bool liquid) { return liquid ? beta_l : beta_a; };
@@ -154,8 +171,10 @@ template <int D> void PoissonSystem<D>::finish(const FaceField<D>& u_star, Real 
     const GridShape<D>& g = grid_;
     const Real h = g.h;
     // Diagonal and right-hand side: (1/h) sum_f w_f (p_i - p_nb) = -div(u*)/dt - (1/h)(sum_lo w j - sum_hi w j).
-    std::vector<Real> scale(b_.size(), 0);
+    std::vector<Real>& scale = scale_;  // reused: a fresh 16 MB array a step (128^3) costs its page faults
+    scale.resize(b_.size());
     for_each_cell(g, [&](const IVec<D>& c, Index i) {
+        scale[size_t(i)] = 0;
         if (!unknown_[size_t(i)]) return;
         Real d = 0, div = 0, jt = 0, mag = 0;
         for (int a = 0; a < D; ++a) {
@@ -170,7 +189,10 @@ template <int D> void PoissonSystem<D>::finish(const FaceField<D>& u_star, Real 
         diag_[size_t(i)] = d / h;
         b_[size_t(i)] = -div / (h * dt) - jt / h;
     });
-    b_scale_ = scale.empty() ? 0 : *std::max_element(scale.begin(), scale.end());
+    Real scale_max = 0;
+#pragma omp parallel for reduction(max : scale_max) schedule(static)
+    for (Index i = 0; i < Index(scale.size()); ++i) scale_max = std::max(scale_max, scale[size_t(i)]);
+    b_scale_ = scale_max;
     for (int a = 0; a < D; ++a) {
         up_[size_t(a)].resize(b_.size());
         for_each_cell(g, [&](const IVec<D>& c, Index i) {
@@ -183,39 +205,67 @@ template <int D> void PoissonSystem<D>::finish(const FaceField<D>& u_star, Real 
 
 template <int D> void PoissonSystem<D>::find_null_spaces() {
     // A component of unknowns is singular when no face ties it to a known pressure, i.e. its
-    // diagonal equals the sum of its couplings everywhere.
+    // diagonal equals the sum of its couplings everywhere. Components by union-find over the
+    // couplings to the lower neighbours, in one sweep with the coordinates kept by an odometer
+    // (a breadth-first search spent a division per cell on them: 50 ms at 128^3).
     const GridShape<D>& g = grid_;
-    std::vector<char> seen(unknown_.size(), 0);
-    std::deque<Index> queue;
-    for (Index start = 0; start < g.n_cells(); ++start) {
-        if (!unknown_[size_t(start)] || seen[size_t(start)]) continue;
-        std::vector<Index> cells;
-        bool anchored = false;
-        queue.push_back(start);
-        seen[size_t(start)] = 1;
-        while (!queue.empty()) {
-            const Index i = queue.front();
-            queue.pop_front();
-            cells.push_back(i);
-            const IVec<D> c = g.coord(i);
+    const Index n = g.n_cells();
+    std::vector<Index>& parent = uf_parent_;  // scratch kept between assemblies (page faults)
+    parent.resize(size_t(n));
+    for (Index i = 0; i < n; ++i) parent[size_t(i)] = i;
+    auto find = [&](Index i) {
+        while (parent[size_t(i)] != i) {
+            parent[size_t(i)] = parent[size_t(parent[size_t(i)])];  // path halving
+            i = parent[size_t(i)];
+        }
+        return i;
+    };
+    std::array<Index, D> stride{};
+    for (int a = 0; a < D; ++a) stride[size_t(a)] = a == 0 ? 1 : stride[size_t(a - 1)] * g.res[a - 1];
+    std::vector<char>& tied = uf_tied_;  // the cell's diagonal exceeds its couplings
+    tied.assign(size_t(n), 0);
+    IVec<D> c = IVec<D>::Zero();
+    for (Index i = 0; i < n; ++i) {
+        if (unknown_[size_t(i)]) {
             Real off = 0;
             for (int a = 0; a < D; ++a) {
-                for (int s = 0; s < 2; ++s) {
-                    const IVec<D> fc = s ? IVec<D>(c + unit<D>(a)) : c;
-                    const Real k = couple_[a][size_t(g.face_index(a, fc))];
-                    if (k == 0) continue;
-                    off -= k;
-                    const IVec<D> nb = s ? IVec<D>(c + unit<D>(a)) : IVec<D>(c - unit<D>(a));
-                    const Index j = g.index(nb);
-                    if (!seen[size_t(j)]) { seen[size_t(j)] = 1; queue.push_back(j); }
+                const Index st = stride[size_t(a)];
+                const Real k_up = up_[size_t(a)][size_t(i)];
+                off -= k_up;
+                if (c[a] > 0) {
+                    const Real k_lo = up_[size_t(a)][size_t(i - st)];
+                    off -= k_lo;
+                    if (k_lo != 0) {
+                        const Index ri = find(i), rj = find(i - st);
+                        if (ri != rj) parent[size_t(std::max(ri, rj))] = std::min(ri, rj);
+                    }
                 }
             }
-            if (diag_[size_t(i)] > off * (1 + 1e-12)) anchored = true;
+            tied[size_t(i)] = diag_[size_t(i)] > off * (1 + 1e-12);
         }
-        if (!anchored) {
-            for (Index i : cells) component_[size_t(i)] = int(singular_.size());
-            singular_.push_back(std::move(cells));
+        for (int a = 0; a < D; ++a) {  // odometer
+            if (++c[a] < g.res[a]) break;
+            c[a] = 0;
         }
+    }
+    // A component is anchored when any of its cells is tied; roots are each component's smallest
+    // cell, so numbering the singular ones in cell order lists them as before.
+    std::vector<char>& anchored = uf_anchored_;
+    anchored.assign(size_t(n), 0);
+    for (Index i = 0; i < n; ++i)
+        if (unknown_[size_t(i)] && tied[size_t(i)]) anchored[size_t(find(i))] = 1;
+    std::vector<int>& slot = uf_slot_;
+    slot.assign(size_t(n), -1);
+    for (Index i = 0; i < n; ++i) {
+        if (!unknown_[size_t(i)]) continue;
+        const Index r = find(i);
+        if (anchored[size_t(r)]) continue;
+        if (slot[size_t(r)] < 0) {
+            slot[size_t(r)] = int(singular_.size());
+            singular_.emplace_back();
+        }
+        component_[size_t(i)] = slot[size_t(r)];
+        singular_[size_t(slot[size_t(r)])].push_back(i);
     }
 }
 

@@ -70,6 +70,11 @@ private:
     std::vector<char> unknown_, liquid_;                   // per cell
     std::vector<int> component_;                           // per cell: index into singular_, or -1
     std::vector<std::vector<Index>> singular_;             // cells of each pure-Neumann component
+    // Scratch of finish() and find_null_spaces(), kept so that a step allocates nothing large.
+    std::vector<Real> scale_;
+    std::vector<Index> uf_parent_;
+    std::vector<char> uf_tied_, uf_anchored_;
+    std::vector<int> uf_slot_;
     Real b_scale_ = 0;
     Index n_unknowns_ = 0;
     int theta_clamps_ = 0;
