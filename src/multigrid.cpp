@@ -418,14 +418,15 @@ template <int D> void MultigridPreconditioner<D>::vcycle(size_t l) const {
     const Level& L = levels_[l];
     if (l + 1 == levels_.size()) { solve_coarsest(L); return; }
     std::fill(L.x.begin(), L.x.end(), 0.f);
-    for (int s = 0; s < opt_.pre_sweeps; ++s) { smooth(L, 0); smooth(L, 1); }
+    const int sweeps = l == 0 ? opt_.pre_sweeps : opt_.coarse_sweeps;
+    for (int s = 0; s < sweeps; ++s) { smooth(L, 0); smooth(L, 1); }
     smooth_boundary(L, true);
     residual(L);
     restrict_to(L, levels_[l + 1]);
     vcycle(l + 1);
     prolong_add(levels_[l + 1], L);
     smooth_boundary(L, false);
-    for (int s = 0; s < opt_.pre_sweeps; ++s) { smooth(L, 1); smooth(L, 0); }
+    for (int s = 0; s < sweeps; ++s) { smooth(L, 1); smooth(L, 0); }
 }
 
 template <int D> void MultigridPreconditioner<D>::apply(const std::vector<Real>& r, std::vector<Real>& z) const {

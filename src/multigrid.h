@@ -30,10 +30,12 @@
 namespace aq {
 
 struct MultigridOptions {
-    // Symmetric red-black Gauss-Seidel sweeps before / after the coarse correction: 3 cost the
-    // same time to a solution as 2 (fewer iterations: 16 against 22 on bub2d_256, 6 against 7 on
-    // fs3d_64; docs/performance.md).
+    // Symmetric red-black Gauss-Seidel sweeps before / after the coarse correction, on the finest
+    // level and on the coarser ones (which cost 1/4 or 1/8 as much per sweep). Chosen by time to
+    // a solution (docs/performance.md): 4 finest sweeps take bub2d_256 from 22 iterations (2) to
+    // 14 in less time, 8 coarse ones save another iteration on the 3D and 2D free surface.
     int pre_sweeps = 4;
+    int coarse_sweeps = 8;
     int boundary_sweeps = 2;   // extra sweeps on the cells next to a Dirichlet face or coefficient jump
     int coarsest_cells = 256;  // a level with at most this many cells is solved exactly
     bool operator_weights = true;  // interpolation weights from the couplings (false: plain bilinear)
