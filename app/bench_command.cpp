@@ -302,6 +302,7 @@ bool run_solve_case_3d(const CaseSpec& spec, nlohmann::json& out) {
     PoissonSystem<3> A;
     A.assemble_free_surface(phi, nullptr, u, dt, 1000, {}, 1e-3);
     out["model"] = "free_surface";
+    out["ms_per_step"] = nullptr;  // a solve-only case (INTERFACE.md: the solve and the stencil bandwidth)
     return solve_side_by_side<3>(A, spec.eigen, out);
 }
 
@@ -332,6 +333,12 @@ int run_bench(const BenchOptions& options) {
             for (const CaseSpec& c : cases()) known += (known.empty() ? "" : ", ") + c.name;
             throw InputError("bench: no case \"" + name + "\"; the cases are " + known);
         }
+    // The JSON file is opened now, so that an unwritable path fails before minutes of benchmark.
+    std::ofstream json_out;
+    if (!options.json.empty()) {
+        json_out.open(options.json);
+        if (!json_out) throw InputError("bench: cannot write " + options.json + " (check the folder exists and is writable)");
+    }
     int threads = 1;
 #ifdef _OPENMP
     threads = omp_get_max_threads();
@@ -369,7 +376,7 @@ int run_bench(const BenchOptions& options) {
     std::printf("%-10s %-12s %9s %8s %6s %9s %6s %9s %6s %7s %7s %8s\n", "case", "model", "ms/step", "solve", "iters",
                 "MIC(0)", "iters", "Eigen", "iters", "xMIC0", "xEigen", "GB/s");
     for (const auto& c : report["cases"]) {
-        auto num = [&](const char* key) { return c.contains(key) ? c[key].get<double>() : std::nan(""); };
+        auto num = [&](const char* key) { return c.contains(key) && c[key].is_number() ? c[key].get<double>() : std::nan(""); };
         const auto& bl = c["baselines"];
         const bool ei = bl.contains("eigen_iccg");
         std::printf("%-10s %-12s %9.1f %8.1f %6d %9.1f %6d %9.1f %6d %7.1f %7.1f %8.1f\n", c["name"].get<std::string>().c_str(),
@@ -380,10 +387,10 @@ int run_bench(const BenchOptions& options) {
     }
     std::printf("(solves: one cold start to a 1e-6 relative max-norm residual, set-up included; ms/step: median of a "
                 "short run; %.0f s in all)\n", report["wall_s"].get<double>());
-    if (!options.json.empty()) {
-        std::ofstream out(options.json);
-        out << report.dump(2) << "\n";
-        if (!out) throw InputError("bench: cannot write " + options.json);
+    if (json_out.is_open()) {
+        json_out << report.dump(2) << "\n";
+        json_out.close();
+        if (!json_out) throw InputError("bench: cannot write " + options.json);
         std::printf("aquaform bench: results in %s\n", options.json.c_str());
     }
     return ok ? 0 : 1;

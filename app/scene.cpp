@@ -18,7 +18,7 @@ namespace {
 
 const std::vector<std::string> k_top_keys = {"dim",     "name",         "grid",    "fluid", "source", "target",
                                              "control", "control_mesh", "tracker", "waves", "time",   "output",
-                                             "level_set"};
+                                             "level_set", "pressure"};
 const std::vector<std::string> k_axes = {"x", "y", "z"};
 
 const std::vector<std::pair<std::string, FluidModel>> k_models = {
@@ -403,6 +403,26 @@ void parse_level_set(const ObjectReader& top, SceneConfig& c) {
     set_level_set(c.d3.params, particles, reinit, high_order, advection);
 }
 
+// "pressure": the projection's linear solver (docs/performance.md). MIC(0) is the baseline the
+// multigrid is measured against, selectable so that a class can watch the iteration counts.
+void parse_pressure(const ObjectReader& top, SceneConfig& c) {
+    const Json empty = Json::object();
+    const Json* pr = top.find("pressure");
+    const ObjectReader r(c.file, pr ? *pr : empty, "pressure", {"solver", "tol"});
+    const PressureParams defaults;
+    const std::string solver = r.choice("solver", "multigrid", {"multigrid", "mic0"});
+    const double tol = r.number("tol", defaults.tol);
+    r.require(tol > 0 && tol < 1, "tol", "expected a relative residual in (0, 1), such as 1e-6");
+    for (PressureParams* p : {&c.d2.params.pressure, &c.d3.params.pressure}) {
+        p->solver = solver == "mic0" ? PressureSolver::Mic0 : PressureSolver::Multigrid;
+        p->tol = tol;
+    }
+}
+
+Json pressure_json(const PressureParams& p) {
+    return {{"solver", p.solver == PressureSolver::Mic0 ? "mic0" : "multigrid"}, {"tol", p.tol}};
+}
+
 Json level_set_json(const SolverParams<2>& p) {
     const LevelSetParams& l = p.level_set;
     return {{"particles", p.particles.enabled}, {"reinit_every", l.reinit_every}, {"high_order", l.high_order},
@@ -446,6 +466,7 @@ SceneConfig parse_scene(const Json& scene, const std::string& origin, const std:
     c.d2.params.cfl = c.d3.params.cfl = cfl;
 
     parse_level_set(top, c);
+    parse_pressure(top, c);
 
     const Json* output = top.find("output");
     const ObjectReader o(origin, output ? *output : empty, "output", {"frames", "masks", "every"});
@@ -471,6 +492,7 @@ Json scene_to_json(const SceneConfig& c) {
     j["waves"] = nullptr;
     j["time"] = {{"frames", c.time.frames}, {"fps", c.time.fps}, {"cfl", c.dim == 2 ? c.d2.params.cfl : c.d3.params.cfl}};
     j["level_set"] = level_set_json(c.d2.params);
+    j["pressure"] = pressure_json(c.d2.params.pressure);
     j["output"] = {{"frames", c.output.frames}, {"masks", c.output.masks}, {"every", c.output.every}};
     return j;
 }

@@ -100,6 +100,18 @@ void scene_panel(PanelContext& ctx) {
     section("fluid");
     if (fluid_widgets(s.scene.d2.params.fluid, s.needs_reset)) s.live_dirty = true;
 
+    section("pressure");
+    static const char* const solvers[] = {"multigrid PCG", "MIC(0) PCG"};
+    int solver = s.scene.d2.params.pressure.solver == PressureSolver::Mic0 ? 1 : 0;
+    if (enum_combo("solver", solver, solvers, 2,
+                   "the projection's linear solver: multigrid-preconditioned CG (the default, a few iterations) or "
+                   "MIC(0)-preconditioned CG (the baseline, tens to hundreds); watch 'CG iterations' in the plots. "
+                   "Applies at Reset.")) {
+        for (PressureParams* p : {&s.scene.d2.params.pressure, &s.scene.d3.params.pressure})
+            p->solver = solver == 1 ? PressureSolver::Mic0 : PressureSolver::Multigrid;
+        s.needs_reset = true;
+    }
+
     section("time");
     if (int_slider("frames", s.scene.time.frames, 1, 2000, "frames of the run; it lasts frames / fps seconds of simulated time"))
         s.needs_reset = true;

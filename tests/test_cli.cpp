@@ -396,3 +396,35 @@ TEST_CASE("cli: scenes/dam_break_3d.json at 64^3 writes closed, positively orien
         CHECK(mesh.signed_volume() == doctest::Approx(0.125).epsilon(0.02));
     }
 }
+
+TEST_CASE("cli: bench runs a named case into INTERFACE.md's JSON; a bad case or path exits 2 at once") {
+    TempDir tmp("aq_cli");
+    const std::string json = tmp / "bench.json";
+    Result r = run_exe(tmp, "bench --cases fs2d_256 --threads 1 --json " + quote(json));
+    REQUIRE(r.code == 0);
+    CHECK(contains(r.out, "fs2d_256"));
+    const nlohmann::json b = nlohmann::json::parse(read_text(json));
+    CHECK(b["stream_gbs"].get<double>() > 0);
+    REQUIRE(b["cases"].size() == 1);
+    const nlohmann::json& c = b["cases"][0];
+    for (const char* key : {"name", "dim", "res", "model", "ms_per_step", "ms_solve", "solver", "iters", "residual",
+                            "baselines", "stencil_gbs"})
+        CHECK_MESSAGE(c.contains(key), key);
+    CHECK(c["name"] == "fs2d_256");
+    CHECK(c["model"] == "free_surface");
+    CHECK(c["residual"].get<double>() <= 1e-6);
+    CHECK(c["iters"].get<int>() <= 12);  // issue #6's goal for the free surface
+    for (const char* base : {"mic0_pcg", "eigen_iccg"}) {
+        CHECK(c["baselines"][base]["residual"].get<double>() <= 1e-6);
+        CHECK(c["baselines"][base]["iters"].get<int>() > 0);
+    }
+
+    r = run_exe(tmp, "bench --cases fs2d_999");
+    CHECK(r.code == 2);
+    CHECK(n_lines(r.err) == 1);
+    CHECK(contains(r.err, "fs2d_999"));
+    CHECK(contains(r.err, "tp2d_512"));  // the list of cases
+    r = run_exe(tmp, "bench --cases fs2d_256 --json " + quote(tmp / "no/such/folder/b.json"));
+    CHECK(r.code == 2);
+    CHECK(contains(r.err, "cannot write"));
+}

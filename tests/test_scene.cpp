@@ -379,3 +379,18 @@ TEST_CASE("scene: level_set switches the particle level set, the reinitializatio
     CHECK(error_of("{" + k_sphere + R"(, "level_set": {"advection": "spline"}})").find("maccormack") != std::string::npos);
     CHECK(error_of("{" + k_sphere + R"(, "level_set": {"particle": true}})").find("particles") != std::string::npos);
 }
+
+TEST_CASE("scene: \"pressure\" chooses the solver (multigrid by default, mic0) and its tolerance") {
+    const SceneConfig d = parse_text("{" + k_sphere + "}");
+    CHECK(d.d2.params.pressure.solver == aq::PressureSolver::Multigrid);
+    CHECK(d.d2.params.pressure.tol == 1e-6);
+    const SceneConfig c = parse_text("{" + k_sphere + R"(, "pressure": {"solver": "mic0", "tol": 1e-8}})");
+    CHECK(c.d2.params.pressure.solver == aq::PressureSolver::Mic0);
+    CHECK(c.d3.params.pressure.solver == aq::PressureSolver::Mic0);
+    CHECK(c.d2.params.pressure.tol == 1e-8);
+    CHECK(scene_to_json(c)["pressure"]["solver"] == "mic0");
+    const std::string bad = error_of("{" + k_sphere + R"(, "pressure": {"solver": "jacobi"}})");
+    CHECK(bad.find("multigrid") != std::string::npos);
+    CHECK(bad.find("mic0") != std::string::npos);
+    CHECK(error_of("{" + k_sphere + R"(, "pressure": {"tol": 2}})").find("tol") != std::string::npos);
+}
