@@ -32,8 +32,9 @@ double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std
 
 constexpr Real k_tol = 1e-6;  // INTERFACE.md: every solve to a 1e-6 relative max-norm residual
 
-// A pool under air at 1000:1 rising into a text under gravity (two-phase with jump control); the
-// same text as scenes/pool_text_2d.json.
+// A pool under air at 1000:1 rising into a text under gravity (two-phase with jump control). A
+// timing case, not a demo: the pool leaves a spray of droplets behind as it is pulled up, with
+// either solver (docs/performance.md).
 constexpr const char* k_pool_scene = R"aqjson({
   "dim": 2,
   "grid":    { "res": [256, 256], "size": [1.0, 1.0] },
