@@ -72,7 +72,7 @@ template <int D> void MultigridPreconditioner<D>::load_finest(const PoissonSyste
 template <int D> void MultigridPreconditioner<D>::coarsen(const Level& f, Level& c) const {
     const IVec<D> fres = f.res;
     for_each_point<D>(c.res, [&](const IVec<D>& C, Index I) {
-        double d = 0;
+        double d = 0, d_children = 0;
         std::array<double, D> up{};
         for (int k = 0; k < DimTraits<D>::n_corners; ++k) {
             IVec<D> q;
@@ -86,15 +86,17 @@ template <int D> void MultigridPreconditioner<D>::coarsen(const Level& f, Level&
             for (int a = 0; a < D; ++a) i += Index(q[a]) * f.stride[size_t(a)];
             if (!f.active[size_t(i)]) continue;
             d += f.diag[size_t(i)];
+            d_children += f.diag[size_t(i)];
             for (int a = 0; a < D; ++a) {
                 const double k_up = f.up[size_t(a)][size_t(i)];
                 if ((q[a] & 1) == 0) d += 2 * k_up;     // the sibling above is in the same block
                 else up[size_t(a)] += k_up;              // the cell above is in the next block
             }
         }
-        // Round-off can leave a block tied to nothing with a tiny diagonal; it is one of a pure
-        // Neumann component, and its row sum is zero.
-        const bool act = d > 0;
+        // A block tied to nothing outside is a whole pure-Neumann component, whose constant is the
+        // null space: its diagonal is zero but for the float round-off of the cancellation (a
+        // few 1e-7 of its children's), and it takes no correction rather than 1 / round-off.
+        const bool act = d > 1e-5 * d_children;
         c.diag[size_t(I)] = act ? float(0.5 * d) : 0.f;
         c.active[size_t(I)] = act;
         for (int a = 0; a < D; ++a) c.up[size_t(a)][size_t(I)] = act ? float(0.5 * up[size_t(a)]) : 0.f;
