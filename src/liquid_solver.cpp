@@ -371,18 +371,31 @@ template <int D> void LiquidSolver<D>::measure(StepMetrics& m, const std::vector
     const bool both = params_.fluid.model == FluidModel::TwoPhase;
     const Real cell = grid_.cell_volume();
     Real ke = 0, vmax = 0;
-    bool finite = std::all_of(phi_.data.begin(), phi_.data.end(), [](Real v) { return std::isfinite(v); });
-    for (Index i = 0; i < grid_.n_cells(); ++i) {
-        const bool liquid = phi_[i] < 0;
-        if (!liquid && !both) continue;
-        const Real rho = liquid ? params_.fluid.rho_liquid : params_.fluid.rho_air;
-        const IVec<D> c = grid_.coord(i);
-        Vec<D> v;
-        for (int a = 0; a < D; ++a) v[a] = 0.5 * (u_(a, c) + u_(a, c + unit<D>(a)));
-        if (!v.allFinite()) finite = false;
-        ke += 0.5 * rho * v.squaredNorm() * cell;
-        vmax = std::max(vmax, v.norm());
+    int bad = 0;  // non-finite phi or velocity somewhere
+    const Index n_slab = grid_.n_cells() / grid_.res[D - 1];
+#pragma omp parallel for reduction(+ : ke, bad) reduction(max : vmax) schedule(static)
+    for (int k = 0; k < grid_.res[D - 1]; ++k) {
+        IVec<D> c = IVec<D>::Zero();
+        c[D - 1] = k;
+        for (Index j = 0; j < n_slab; ++j) {
+            const Index i = Index(k) * n_slab + j;
+            if (j > 0)
+                for (int a = 0; a < D - 1; ++a) {  // odometer over the slab
+                    if (++c[a] < grid_.res[a]) break;
+                    c[a] = 0;
+                }
+            if (!std::isfinite(phi_[i])) ++bad;
+            const bool liquid = phi_[i] < 0;
+            if (!liquid && !both) continue;
+            const Real rho = liquid ? params_.fluid.rho_liquid : params_.fluid.rho_air;
+            Vec<D> v;
+            for (int a = 0; a < D; ++a) v[a] = 0.5 * (u_(a, c) + u_(a, c + unit<D>(a)));
+            if (!v.allFinite()) ++bad;
+            ke += 0.5 * rho * v.squaredNorm() * cell;
+            vmax = std::max(vmax, v.norm());
+        }
     }
+    const bool finite = bad == 0;
     m.kinetic_energy = ke;
     m.max_speed = vmax;
     if (!finite) {
