@@ -171,23 +171,25 @@ template <int D> SolveTiming time_eigen(const PoissonSystem<D>& A) {
     return t;
 }
 
-// Bytes the stencil apply moves per cell: x, the diagonal, D couplings and y in double, and the
-// unknown flag (neighbours' x come from cache).
-template <int D> double stencil_bytes_per_cell() { return 8.0 * (D + 3) + 1; }
+// The bytes the stencil apply moves: at an unknown x, the diagonal, D couplings and y in double
+// and the unknown flag (the neighbours' x come from cache), 8 (D + 3) + 1; anywhere else only
+// the zero written to y (PoissonSystem::apply skips what lies outside each row's span).
+template <int D> double stencil_bytes(const PoissonSystem<D>& A) {
+    const double n_unk = double(A.n_unknowns()), n = double(A.grid().n_cells());
+    return (8.0 * (D + 3) + 1) * n_unk + 8.0 * (n - n_unk);
+}
 
 template <int D> std::pair<double, double> time_stencil(const PoissonSystem<D>& A) {
     std::vector<Real> x(A.rhs()), y;
     A.apply(x, y);
-    const int reps = 10;
     double best = 1e30;
-    for (int k = 0; k < reps; ++k) {
+    for (int k = 0; k < 10; ++k) {
         const auto t0 = Clock::now();
         A.apply(x, y);
         best = std::min(best, ms_since(t0));
         std::swap(x, y);
     }
-    const double bytes = stencil_bytes_per_cell<D>() * double(A.grid().n_cells());
-    return {best, bytes / (best * 1e-3) / 1e9};
+    return {best, stencil_bytes(A) / (best * 1e-3) / 1e9};
 }
 
 // STREAM's triad a = b + s c over arrays well beyond the caches, best of 5, in GB/s (24 bytes
@@ -304,7 +306,14 @@ bool run_solve_case_3d(const CaseSpec& spec, nlohmann::json& out) {
     A.assemble_free_surface(phi, nullptr, u, dt, 1000, {}, 1e-3);
     out["model"] = "free_surface";
     out["ms_per_step"] = nullptr;  // a solve-only case (INTERFACE.md: the solve and the stencil bandwidth)
-    return solve_side_by_side<3>(A, spec.eigen, out);
+    const bool ok = solve_side_by_side<3>(A, spec.eigen, out);
+    // The same apply where every cell is an unknown (the box full of liquid): the kernel's
+    // bandwidth without the dam break's seven eighths of air.
+    A.assemble_free_surface(CellField<3>(g, -1.0), nullptr, u, dt, 1000, {}, 1e-3);
+    const auto [ms_full, gbs_full] = time_stencil(A);
+    out["stencil_full_ms"] = ms_full;
+    out["stencil_full_gbs"] = gbs_full;
+    return ok;
 }
 
 std::string machine_cpu() {
@@ -367,6 +376,8 @@ int run_bench(const BenchOptions& options) {
         else case_ok = run_step_case<3>(spec, c);
         c["wall_s"] = ms_since(t0) * 1e-3;
         if (c.contains("stencil_gbs")) c["stencil_pct_of_stream"] = 100 * c["stencil_gbs"].get<double>() / stream;
+        if (c.contains("stencil_full_gbs"))
+            c["stencil_full_pct_of_stream"] = 100 * c["stencil_full_gbs"].get<double>() / stream;
         ok = ok && case_ok;
         report["cases"].push_back(c);
     }

@@ -64,7 +64,7 @@ template <int D> void advect_scalar_maccormack(const CellField<D>& q, const Face
     advect_scalar(fwd, u, -dt, false, back);
     q_new = fwd;
     for_each_cell(g, [&](const IVec<D>& c, Index i) {
-        const Vec<D> x0 = trace_back(u, g.cell_center(c), dt);
+        const Vec<D> x0 = trace_back_from(u, g.cell_center(c), velocity_at_cell(u, c), dt);  // as advect_scalar's
         // Range of the 2^D samples around the departure point.
         const Vec<D> gx = cell_coords(g, x0);
         Real lo = std::numeric_limits<Real>::max(), hi = -lo;

@@ -46,6 +46,7 @@ template <int D> void MultigridPreconditioner<D>::build_levels(const IVec<D>& re
             L.wfar[size_t(a)].assign(n, 0.25f);
         }
         L.active.assign(n, 0);
+        L.anchored.assign(n, 0);
         L.x.assign(n, 0);
         L.b.assign(n, 0);
         L.r.assign(n, 0);
@@ -63,6 +64,8 @@ template <int D> void MultigridPreconditioner<D>::load_finest(const PoissonSyste
         const bool unk = A.unknown()[size_t(i)] && A.diag()[size_t(i)] > 0;
         L.diag[size_t(i)] = unk ? float(A.diag()[size_t(i)]) : 0.f;
         L.active[size_t(i)] = unk;
+        // Structural, from the assembly's own (double) analysis: no float test decides it below.
+        L.anchored[size_t(i)] = unk && A.null_component()[size_t(i)] < 0;
         for (int a = 0; a < D; ++a) L.up[size_t(a)][size_t(i)] = float(A.up(a)[size_t(i)]);
     }
 }
@@ -73,6 +76,7 @@ template <int D> void MultigridPreconditioner<D>::coarsen(const Level& f, Level&
     const IVec<D> fres = f.res;
     for_each_point<D>(c.res, [&](const IVec<D>& C, Index I) {
         double d = 0, d_children = 0;
+        bool anchored = false;
         std::array<double, D> up{};
         for (int k = 0; k < DimTraits<D>::n_corners; ++k) {
             IVec<D> q;
@@ -87,16 +91,20 @@ template <int D> void MultigridPreconditioner<D>::coarsen(const Level& f, Level&
             if (!f.active[size_t(i)]) continue;
             d += f.diag[size_t(i)];
             d_children += f.diag[size_t(i)];
+            anchored = anchored || f.anchored[size_t(i)];
             for (int a = 0; a < D; ++a) {
                 const double k_up = f.up[size_t(a)][size_t(i)];
                 if ((q[a] & 1) == 0) d += 2 * k_up;     // the sibling above is in the same block
                 else up[size_t(a)] += k_up;              // the cell above is in the next block
             }
         }
-        // A block tied to nothing outside is a whole pure-Neumann component, whose constant is the
-        // null space: its diagonal is zero but for the float round-off of the cancellation (a
-        // few 1e-7 of its children's), and it takes no correction rather than 1 / round-off.
-        const bool act = d > 1e-5 * d_children;
+        // A block of a pure-Neumann component that is tied to nothing outside is the whole
+        // component, whose constant is the null space: its diagonal is zero but for the float
+        // round-off of the cancellation (a few 1e-7 of its children's), and it takes no
+        // correction rather than 1 / round-off. A block of an anchored component keeps any
+        // positive diagonal.
+        const bool act = anchored ? d > 0 : d > 1e-5 * d_children;
+        c.anchored[size_t(I)] = act && anchored;
         c.diag[size_t(I)] = act ? float(0.5 * d) : 0.f;
         c.active[size_t(I)] = act;
         for (int a = 0; a < D; ++a) c.up[size_t(a)][size_t(I)] = act ? float(0.5 * up[size_t(a)]) : 0.f;
@@ -164,13 +172,11 @@ template <int D> void MultigridPreconditioner<D>::factor_coarsest() {
             const int k = queue.front();
             queue.pop_front();
             comp.push_back(k);
-            double off = 0;
             for (int j = 0; j < m; ++j) {
                 if (j == k || M(k, j) == 0) continue;
-                off -= M(k, j);
                 if (!seen[size_t(j)]) { seen[size_t(j)] = 1; queue.push_back(j); }
             }
-            if (M(k, k) > off * (1 + 1e-4)) anchored = true;
+            if (L.anchored[size_t(coarse_cells_[size_t(k)])]) anchored = true;
         }
         if (anchored) continue;
         double mean = 0;
@@ -180,9 +186,15 @@ template <int D> void MultigridPreconditioner<D>::factor_coarsest() {
             for (int j : comp) M(k, j) += mean;
     }
     coarse_llt_.compute(M);
-    if (coarse_llt_.info() != Eigen::Success) {
-        // Float coefficients can leave a nearly singular block indefinite by round-off.
-        M.diagonal() *= 1 + 1e-5;
+    // Float coefficients can leave a nearly singular block indefinite by round-off: shift the
+    // diagonal a little, then more; any SPD coarse solve keeps the V-cycle a valid preconditioner.
+    for (double shift : {1e-5, 1e-3, 1e-1}) {
+        if (coarse_llt_.info() == Eigen::Success) break;
+        M.diagonal() *= 1 + shift;
+        coarse_llt_.compute(M);
+    }
+    if (coarse_llt_.info() != Eigen::Success) {  // not seen: a Jacobi step instead of an exact solve
+        M = Eigen::MatrixXd(M.diagonal().cwiseMax(1e-300).asDiagonal());
         coarse_llt_.compute(M);
     }
     coarse_rhs_.resize(m);

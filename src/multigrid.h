@@ -59,6 +59,7 @@ private:
         std::array<std::vector<float>, D> up;  // coupling of cell c with c + e_a, stored at c (0 at the top side)
         std::array<std::vector<float>, D> wfar; // per cell: interpolation weight of the far block along a
         std::vector<char> active;              // an unknown with a positive diagonal
+        std::vector<char> anchored;            // in a component tied to a known pressure (not pure Neumann)
         std::vector<Index> boundary;           // cells that get the extra sweeps
         std::vector<std::pair<int, int>> span; // per row (along x): the range that holds its active cells
         mutable std::vector<float> x, b, r;

@@ -29,7 +29,6 @@ template <int D> void PoissonSystem<D>::reset(const GridShape<D>& grid) {
     parallel_assign(diag_, nc, Real(0));
     parallel_assign(b_, nc, Real(0));
     parallel_assign(unknown_, nc, char(0));
-    parallel_assign(liquid_, nc, char(0));
     parallel_assign(component_, nc, -1);
     singular_.clear();
     theta_clamps_ = 0;
@@ -44,7 +43,7 @@ void PoissonSystem<D>::assemble_free_surface(const CellField<D>& phi, const Cell
     const Real beta = 1 / rho_liquid, h = g.h;
     Index n_unk = 0;
 #pragma omp parallel for reduction(+ : n_unk) schedule(static)
-    for (Index i = 0; i < g.n_cells(); ++i) n_unk += (unknown_[size_t(i)] = liquid_[size_t(i)] = phi[i] < 0);
+    for (Index i = 0; i < g.n_cells(); ++i) n_unk += (unknown_[size_t(i)] = phi[i] < 0);
     n_unknowns_ = n_unk;
     auto J_at = [&](const IVec<D>& c) { return J ? (*J)(c) : Real(0); };
 
@@ -97,10 +96,7 @@ void PoissonSystem<D>::assemble_two_phase(const CellField<D>& phi, const CellFie
     reset(g);
     const Real h = g.h, beta_l = 1 / rho_liquid, beta_a = 1 / rho_air;
 #pragma omp parallel for schedule(static)
-    for (Index i = 0; i < g.n_cells(); ++i) {
-        unknown_[size_t(i)] = 1;
-        liquid_[size_t(i)] = phi[i] < 0;
-    }
+    for (Index i = 0; i < g.n_cells(); ++i) unknown_[size_t(i)] = 1;
     n_unknowns_ = g.n_cells();
     auto J_at = [&](const IVec<D>& c) { return J ? (*J)(c) : Real(0); };
     auto beta_of = [&](bool liquid) { return liquid ? beta_l : beta_a; };
@@ -199,6 +195,17 @@ template <int D> void PoissonSystem<D>::finish(const FaceField<D>& u_star, Real 
             up_[size_t(a)][size_t(i)] = c[a] + 1 < g.res[a] ? couple_[a][size_t(g.face_index(a, c + unit<D>(a)))] : 0;
         });
     }
+    // Each row's unknowns lie in span_[row]: apply() writes zeros outside it without looking.
+    const int nx = g.res[0];
+    span_.assign(size_t(g.n_cells() / nx), {0, 0});
+#pragma omp parallel for schedule(static)
+    for (Index row = 0; row < Index(span_.size()); ++row) {
+        const char* unk = unknown_.data() + row * nx;
+        int lo = 0, hi = nx;
+        while (lo < nx && !unk[lo]) ++lo;
+        while (hi > lo && !unk[hi - 1]) --hi;
+        span_[size_t(row)] = {lo, hi};
+    }
     find_null_spaces();
     project_null_space(b_);  // a pure-Neumann component's right-hand side must sum to zero
 }
@@ -293,7 +300,10 @@ template <int D> void PoissonSystem<D>::apply(const std::vector<Real>& x, std::v
         Index rest = row;
         for (int a = 1; a < D; ++a) { c[a] = int(rest % g.res[a]); rest /= g.res[a]; }
         const Index base = row * nx;
-        for (int i = 0; i < nx; ++i) {
+        const auto [lo, hi] = span_[size_t(row)];
+        std::fill(y.begin() + base, y.begin() + base + lo, Real(0));
+        std::fill(y.begin() + base + std::max(lo, hi), y.begin() + base + nx, Real(0));
+        for (int i = lo; i < hi; ++i) {
             const Index q = base + i;
             if (!unknown_[size_t(q)]) { y[size_t(q)] = 0; continue; }
             Real v = diag_[size_t(q)] * x[size_t(q)];

@@ -11,6 +11,7 @@
 #include "grid.h"
 #include "params.h"
 
+#include <utility>
 #include <vector>
 
 namespace aq {
@@ -46,9 +47,9 @@ public:
     Real rhs_scale() const { return b_scale_; }
     const std::vector<Real>& diag() const { return diag_; }
     const std::vector<char>& unknown() const { return unknown_; }
-    // Per cell: 1 in the liquid (phi < 0), 0 in the air; in the free-surface model only the liquid
-    // holds unknowns.
-    const std::vector<char>& liquid() const { return liquid_; }
+    // Per cell: the pure-Neumann component it belongs to (an index into singular_components()),
+    // or -1 (tied to a known pressure, or not an unknown).
+    const std::vector<int>& null_component() const { return component_; }
     // Off-diagonal coupling of cell c with c + e_a (zero unless both are unknowns): A_{c,c+e_a}.
     Real off_diag(int axis, Index face) const { return couple_[axis][size_t(face)]; }
     // The same couplings indexed by cell: up(a)[i] = A_{i, i+e_a} (zero at the top side).
@@ -67,7 +68,8 @@ private:
     std::array<std::vector<Real>, D> w_, jump_, couple_;  // per face
     std::array<std::vector<Real>, D> up_;                 // per cell: couple_ of the face above
     std::vector<Real> diag_, b_;                           // per cell
-    std::vector<char> unknown_, liquid_;                   // per cell
+    std::vector<char> unknown_;                            // per cell
+    std::vector<std::pair<int, int>> span_;                // per row along x: the range holding its unknowns
     std::vector<int> component_;                           // per cell: index into singular_, or -1
     std::vector<std::vector<Index>> singular_;             // cells of each pure-Neumann component
     // Scratch of finish() and find_null_spaces(), kept so that a step allocates nothing large.

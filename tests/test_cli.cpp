@@ -400,7 +400,7 @@ TEST_CASE("cli: scenes/dam_break_3d.json at 64^3 writes closed, positively orien
 TEST_CASE("cli: bench runs a named case into INTERFACE.md's JSON; a bad case or path exits 2 at once") {
     TempDir tmp("aq_cli");
     const std::string json = tmp / "bench.json";
-    Result r = run_exe(tmp, "bench --cases fs2d_256 --threads 1 --json " + quote(json));
+    Result r = run_exe(tmp, "bench --quick --cases fs2d_256 --threads 1 --json " + quote(json));
     REQUIRE(r.code == 0);
     CHECK(contains(r.out, "fs2d_256"));
     const nlohmann::json b = nlohmann::json::parse(read_text(json));

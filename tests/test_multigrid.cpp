@@ -201,3 +201,26 @@ TEST_CASE_TEMPLATE("multigrid PCG gives the same result with one thread and two"
     omp_set_num_threads(before);
 }
 #endif
+
+TEST_CASE_TEMPLATE("the hierarchy reused for another pattern gives what a fresh one gives", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
+    constexpr int D = DimT::value;
+    const int n = D == 2 ? 96 : 24;
+    PoissonSystem<D> A1, A2;
+    assemble<D>(Case::FreeSurface, n, A1);
+    assemble<D>(Case::Bubbles, n, A2);
+    MultigridPreconditioner<D> reused, fresh;
+    reused.setup(A1);  // the free surface's spans, weights and coarsest level, then the bubbles'
+    std::vector<Real> z1, z2;
+    reused.apply(A1.rhs(), z1);
+    reused.setup(A2);
+    fresh.setup(A2);
+    reused.apply(A2.rhs(), z1);
+    fresh.apply(A2.rhs(), z2);
+    Real diff = 0, scale = 0;
+    for (size_t i = 0; i < z1.size(); ++i) {
+        diff = std::max(diff, std::abs(z1[i] - z2[i]));
+        scale = std::max(scale, std::abs(z2[i]));
+    }
+    MESSAGE("D=" << D << ": reused against fresh " << diff << " of " << scale);
+    CHECK(diff == 0);  // the same operations on the same numbers
+}
