@@ -1,6 +1,7 @@
 // `aquaform bench` (see bench_command.h): step cases, side-by-side solves, bandwidth.
 #include "bench_command.h"
 
+#include "big_array.h"
 #include "demo_scene.h"
 #include "pcg.h"
 #include "poisson.h"
@@ -171,16 +172,19 @@ template <int D> SolveTiming time_eigen(const PoissonSystem<D>& A) {
     return t;
 }
 
-// The bytes the stencil apply moves: at an unknown x, the diagonal, D couplings and y in double
-// and the unknown flag (the neighbours' x come from cache), 8 (D + 3) + 1; anywhere else only
-// the zero written to y (PoissonSystem::apply skips what lies outside each row's span).
+// The bytes the stencil apply moves: inside the rows' spans of unknowns x, the diagonal, D
+// couplings and y in double (the neighbours' x come from cache), 8 (D + 3) per cell; outside
+// them only the zero written to y.
 template <int D> double stencil_bytes(const PoissonSystem<D>& A) {
-    const double n_unk = double(A.n_unknowns()), n = double(A.grid().n_cells());
-    return (8.0 * (D + 3) + 1) * n_unk + 8.0 * (n - n_unk);
+    const double n_span = double(A.span_cells()), n = double(A.grid().n_cells());
+    return 8.0 * (D + 3) * n_span + 8.0 * (n - n_span);
 }
 
 template <int D> std::pair<double, double> time_stencil(const PoissonSystem<D>& A) {
-    std::vector<Real> x(A.rhs()), y;
+    std::vector<Real> x, y;  // on huge pages, as the solvers' vectors are (big_array.h)
+    assign_large(x, A.rhs().size(), Real(0));
+    assign_large(y, A.rhs().size(), Real(0));
+    std::copy(A.rhs().begin(), A.rhs().end(), x.begin());
     A.apply(x, y);
     double best = 1e30;
     for (int k = 0; k < 10; ++k) {

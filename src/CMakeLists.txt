@@ -1,6 +1,7 @@
 # The solver core: std + Eigen (+ OpenMP) only. Linking nothing else keeps the layer rule honest.
 add_library(aquaform_core STATIC
   atomic_file.cpp
+  big_array.cpp
   grid.cpp
   shapes.cpp
   interpolate.cpp

@@ -1,6 +1,9 @@
 // Multigrid V-cycle preconditioner (see multigrid.h).
 #include "multigrid.h"
 
+#include "big_array.h"
+#include "stencil_row.h"
+
 #include <algorithm>
 #include <cmath>
 #include <deque>
@@ -39,17 +42,17 @@ template <int D> void MultigridPreconditioner<D>::build_levels(const IVec<D>& re
         Index s = 1;
         for (int a = 0; a < D; ++a) { L.stride[size_t(a)] = s; s *= res[a]; }
         const size_t n = size_t(L.n);
-        L.diag.assign(n, 0);
-        L.inv_diag.assign(n, 0);
+        assign_large(L.diag, n, 0.f);
+        assign_large(L.inv_diag, n, 0.f);
         for (int a = 0; a < D; ++a) {
-            L.up[size_t(a)].assign(n, 0);
-            L.wfar[size_t(a)].assign(n, 0.25f);
+            assign_large(L.up[size_t(a)], n, 0.f);
+            assign_large(L.wfar[size_t(a)], n, 0.25f);
         }
-        L.active.assign(n, 0);
-        L.anchored.assign(n, 0);
-        L.x.assign(n, 0);
-        L.b.assign(n, 0);
-        L.r.assign(n, 0);
+        assign_large(L.active, n, char(0));
+        assign_large(L.anchored, n, char(0));
+        assign_large(L.x, n, 0.f);
+        assign_large(L.b, n, 0.f);
+        assign_large(L.r, n, 0.f);
         levels_.push_back(std::move(L));
         if (GridShape<D>::count(res) <= opt_.coarsest_cells || (res.array() <= 1).all()) break;
         res = (res.array() + 1) / 2;
@@ -213,34 +216,6 @@ template <int D> void MultigridPreconditioner<D>::setup(const PoissonSystem<D>& 
     factor_coarsest();
 }
 
-// y = b - (A - D) x over the cells [lo, hi) of one row, contiguous so that it vectorizes: the
-// couplings are zero at the domain sides and at inactive cells, so no cell needs a test, and the
-// row's neighbours along the other axes exist when the row does not lie on a side. y is indexed
-// like x (base + i).
-template <int D>
-inline void off_diagonal_row(const std::array<std::vector<float>, D>& up, const std::array<Index, D>& stride,
-                             const IVec<D>& res, const IVec<D>& c, Index base, int lo, int hi, const float* __restrict x,
-                             const float* __restrict b, float* __restrict y) {
-    const int nx = res[0];
-    const float* u0 = up[0].data() + base;
-    const float* xr = x + base;
-    const float* br = b + base;
-    float* yr = y + base;
-    // Along x: the first cell has no left neighbour and the last no right one.
-    const int i0 = std::max(lo, 1), i1 = std::min(hi, nx - 1);
-    if (lo == 0) yr[0] = br[0] - (nx > 1 ? u0[0] * xr[1] : 0.f);
-    for (int i = i0; i < i1; ++i) yr[i] = br[i] - u0[i - 1] * xr[i - 1] - u0[i] * xr[i + 1];
-    if (hi == nx && nx > 1) yr[nx - 1] = br[nx - 1] - u0[nx - 2] * xr[nx - 2];
-    for (int a = 1; a < D; ++a) {
-        const Index st = stride[size_t(a)];
-        const float* ua = up[size_t(a)].data() + base;
-        if (c[a] > 0)
-            for (int i = lo; i < hi; ++i) yr[i] -= ua[i - st] * xr[i - st];
-        if (c[a] + 1 < res[a])
-            for (int i = lo; i < hi; ++i) yr[i] -= ua[i] * xr[i + st];
-    }
-}
-
 // The active cells of each row lie in [span.first, span.second) (an empty span: none), so the
 // kernels skip the air of a free surface; r is zero outside the spans from here on.
 template <int D> void MultigridPreconditioner<D>::find_spans(Level& L) const {
@@ -272,9 +247,11 @@ template <int D> void MultigridPreconditioner<D>::smooth(const Level& L, int col
         int parity = color;
         for (int a = 1; a < D; ++a) parity += c[a];
         const Index base = row * nx;
-        off_diagonal_row<D>(L.up, L.stride, L.res, c, base, lo, hi, x, L.b.data(), t);
+        neighbour_sum_row<float, D>(L.up, L.stride, L.res, c, base, lo, hi, x, t);
         const float* inv = L.inv_diag.data() + base;
-        for (int i = lo + ((lo + parity) & 1); i < hi; i += 2) x[base + i] = t[base + i] * inv[i];  // 0 where inactive
+        const float* b = L.b.data() + base;
+        for (int i = lo + ((lo + parity) & 1); i < hi; i += 2)
+            x[base + i] = (b[i] - t[base + i]) * inv[i];  // 0 where inactive
     });
 }
 
@@ -284,11 +261,12 @@ template <int D> void MultigridPreconditioner<D>::residual(const Level& L) const
         const auto [lo, hi] = L.span[size_t(row)];
         if (lo >= hi) return;
         const Index base = row * nx;
-        off_diagonal_row<D>(L.up, L.stride, L.res, c, base, lo, hi, L.x.data(), L.b.data(), L.r.data());
+        neighbour_sum_row<float, D>(L.up, L.stride, L.res, c, base, lo, hi, L.x.data(), L.r.data());
         float* r = L.r.data() + base;
+        const float* b = L.b.data() + base;
         const float* d = L.diag.data() + base;
         const float* x = L.x.data() + base;
-        for (int i = lo; i < hi; ++i) r[i] -= d[i] * x[i];  // 0 where inactive: b, x, d and couplings are
+        for (int i = lo; i < hi; ++i) r[i] = b[i] - r[i] - d[i] * x[i];  // 0 where inactive: b, x, d and couplings are
     });
 }
 

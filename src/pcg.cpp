@@ -1,6 +1,7 @@
 // Matrix-free PCG with MIC(0) (see pcg.h).
 #include "pcg.h"
 
+#include "big_array.h"
 #include "multigrid.h"
 
 #include <algorithm>
@@ -141,8 +142,9 @@ template <int D> SolveResult PcgSolver<D>::solve(const PoissonSystem<D>& A, std:
         res.converged = true;
         return res;
     }
+    for (std::vector<Real>* v : {&r_, &z_, &s_, &q_})
+        if (v->size() != n) assign_large(*v, n, Real(0));  // huge pages for the 3D vectors
     A.apply(x, q_);
-    r_.resize(n);
     for (size_t i = 0; i < n; ++i) r_[i] = b[i] - q_[i];
     A.project_null_space(r_);
     res.residual = max_abs(r_) / b_norm;

@@ -1,35 +1,28 @@
 // Assembly of the ghost-fluid pressure system (see poisson.h; SPEC.md §2).
 #include "poisson.h"
 
+#include "big_array.h"
+#include "stencil_row.h"
+
 #include <algorithm>
 #include <cmath>
 
 namespace aq {
 
-namespace {
-
-// v.assign(n, x) with the pages first touched by all threads (the arrays are large in 3D).
-template <class T> void parallel_assign(std::vector<T>& v, size_t n, T x) {
-    v.resize(n);
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < Index(n); ++i) v[size_t(i)] = x;
-}
-
-}  // namespace
 
 template <int D> void PoissonSystem<D>::reset(const GridShape<D>& grid) {
     grid_ = grid;
     for (int a = 0; a < D; ++a) {
         const size_t nf = size_t(grid.n_faces(a));
-        parallel_assign(w_[a], nf, Real(0));
-        parallel_assign(jump_[a], nf, Real(0));
-        parallel_assign(couple_[a], nf, Real(0));
+        assign_large(w_[a], nf, Real(0));
+        assign_large(jump_[a], nf, Real(0));
+        assign_large(couple_[a], nf, Real(0));
     }
     const size_t nc = size_t(grid.n_cells());
-    parallel_assign(diag_, nc, Real(0));
-    parallel_assign(b_, nc, Real(0));
-    parallel_assign(unknown_, nc, char(0));
-    parallel_assign(component_, nc, -1);
+    assign_large(diag_, nc, Real(0));
+    assign_large(b_, nc, Real(0));
+    assign_large(unknown_, nc, char(0));
+    assign_large(component_, nc, -1);
     singular_.clear();
     theta_clamps_ = 0;
 }
@@ -190,7 +183,7 @@ template <int D> void PoissonSystem<D>::finish(const FaceField<D>& u_star, Real 
     for (Index i = 0; i < Index(scale.size()); ++i) scale_max = std::max(scale_max, scale[size_t(i)]);
     b_scale_ = scale_max;
     for (int a = 0; a < D; ++a) {
-        up_[size_t(a)].resize(b_.size());
+        assign_large(up_[size_t(a)], b_.size(), Real(0));
         for_each_cell(g, [&](const IVec<D>& c, Index i) {
             up_[size_t(a)][size_t(i)] = c[a] + 1 < g.res[a] ? couple_[a][size_t(g.face_index(a, c + unit<D>(a)))] : 0;
         });
@@ -285,15 +278,16 @@ template <int D> void PoissonSystem<D>::project_null_space(std::vector<Real>& x)
     }
 }
 
-// Row by row along x with the cell-indexed couplings: the stencil apply the solvers' cost is
-// counted in (docs/performance.md).
+// Row by row along x with the cell-indexed couplings, over each row's span of unknowns (zeros
+// outside it), without a test per cell: a non-unknown has a zero diagonal and zero couplings.
+// The stencil apply the solvers' cost is counted in (docs/performance.md).
 template <int D> void PoissonSystem<D>::apply(const std::vector<Real>& x, std::vector<Real>& y) const {
     const GridShape<D>& g = grid_;
     y.resize(x.size());
     const int nx = g.res[0];
-    Index rows = 1;
     std::array<Index, D> stride{};
-    for (int a = 0; a < D; ++a) { stride[size_t(a)] = a == 0 ? 1 : stride[size_t(a - 1)] * g.res[a - 1]; if (a > 0) rows *= g.res[a]; }
+    for (int a = 0; a < D; ++a) stride[size_t(a)] = a == 0 ? 1 : stride[size_t(a - 1)] * g.res[a - 1];
+    const Index rows = Index(span_.size());
 #pragma omp parallel for schedule(static)
     for (Index row = 0; row < rows; ++row) {
         IVec<D> c = IVec<D>::Zero();
@@ -301,22 +295,21 @@ template <int D> void PoissonSystem<D>::apply(const std::vector<Real>& x, std::v
         for (int a = 1; a < D; ++a) { c[a] = int(rest % g.res[a]); rest /= g.res[a]; }
         const Index base = row * nx;
         const auto [lo, hi] = span_[size_t(row)];
-        std::fill(y.begin() + base, y.begin() + base + lo, Real(0));
-        std::fill(y.begin() + base + std::max(lo, hi), y.begin() + base + nx, Real(0));
-        for (int i = lo; i < hi; ++i) {
-            const Index q = base + i;
-            if (!unknown_[size_t(q)]) { y[size_t(q)] = 0; continue; }
-            Real v = diag_[size_t(q)] * x[size_t(q)];
-            if (i > 0) v += up_[0][size_t(q - 1)] * x[size_t(q - 1)];
-            if (i + 1 < nx) v += up_[0][size_t(q)] * x[size_t(q + 1)];
-            for (int a = 1; a < D; ++a) {
-                const Index st = stride[size_t(a)];
-                if (c[a] > 0) v += up_[size_t(a)][size_t(q - st)] * x[size_t(q - st)];
-                if (c[a] + 1 < g.res[a]) v += up_[size_t(a)][size_t(q)] * x[size_t(q + st)];
-            }
-            y[size_t(q)] = v;
-        }
+        Real* yr = y.data() + base;
+        std::fill(yr, yr + lo, Real(0));
+        std::fill(yr + std::max(lo, hi), yr + nx, Real(0));
+        if (lo >= hi) continue;
+        neighbour_sum_row<Real, D>(up_, stride, g.res, c, base, lo, hi, x.data(), y.data());
+        const Real* d = diag_.data() + base;
+        const Real* xr = x.data() + base;
+        for (int i = lo; i < hi; ++i) yr[i] += d[i] * xr[i];
     }
+}
+
+template <int D> Index PoissonSystem<D>::span_cells() const {
+    Index n = 0;
+    for (const auto& [lo, hi] : span_) n += std::max(0, hi - lo);
+    return n;
 }
 
 template <int D> void PoissonSystem<D>::update_velocity(const std::vector<Real>& p, Real dt, FaceField<D>& u) const {

@@ -33,6 +33,8 @@ public:
 
     // y = A x over all cells (zero where not an unknown).
     void apply(const std::vector<Real>& x, std::vector<Real>& y) const;
+    // Cells inside the rows' spans of unknowns: the cells apply() computes (it only zeroes the rest).
+    Index span_cells() const;
     // Removes the mean of x over each pure-Neumann component (the constant null space).
     void project_null_space(std::vector<Real>& x) const;
     // u <- u - dt w (p_H - p_L - j) on every face of nonzero weight.
