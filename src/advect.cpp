@@ -78,11 +78,19 @@ template <int D> void advect_scalar_maccormack(const CellField<D>& q, const Face
     });
 }
 
-template <int D> void advect_velocity(const FaceField<D>& u, Real dt, bool cubic, FaceField<D>& u_new) {
+template <int D>
+void advect_velocity(const FaceField<D>& u, Real dt, bool cubic, FaceField<D>& u_new, const CellField<D>* near_phi,
+                     Real band) {
     const GridShape<D>& g = u.shape;
     u_new = FaceField<D>(g);
     for (int a = 0; a < D; ++a) {
         for_each_face(g, a, [&](const IVec<D>& c, Index i) {
+            if (near_phi) {
+                IVec<D> lo = c;
+                lo[a] -= 1;
+                const bool near = (c[a] < g.res[a] && (*near_phi)(c) < band) || (lo[a] >= 0 && (*near_phi)(lo) < band);
+                if (!near) return;  // stays 0
+            }
             const Vec<D> x0 = trace_back_from(u, g.face_center(a, c), velocity_at_face(u, a, c), dt);
             u_new.u[a][size_t(i)] = cubic ? sample_face_cubic(u, a, x0) : sample_face(u, a, x0);
         });
@@ -93,7 +101,7 @@ template <int D> void advect_velocity(const FaceField<D>& u, Real dt, bool cubic
     template Vec<D> trace_back<D>(const FaceField<D>&, const Vec<D>&, Real);                                       \
     template void advect_scalar<D>(const CellField<D>&, const FaceField<D>&, Real, bool, CellField<D>&);           \
     template void advect_scalar_maccormack<D>(const CellField<D>&, const FaceField<D>&, Real, CellField<D>&); \
-    template void advect_velocity<D>(const FaceField<D>&, Real, bool, FaceField<D>&);
+    template void advect_velocity<D>(const FaceField<D>&, Real, bool, FaceField<D>&, const CellField<D>*, Real);
 AQ_INSTANTIATE(2)
 AQ_INSTANTIATE(3)
 #undef AQ_INSTANTIATE

@@ -13,7 +13,12 @@ template <int D> void advect_scalar(const CellField<D>& q, const FaceField<D>& u
 // step estimate the error, half of which is removed; the result is clamped to the range of the
 // samples the forward step interpolated from, so it never creates new extrema.
 template <int D> void advect_scalar_maccormack(const CellField<D>& q, const FaceField<D>& u, Real dt, CellField<D>& q_new);
-// Each MAC component is carried along the same velocity it belongs to.
-template <int D> void advect_velocity(const FaceField<D>& u, Real dt, bool cubic, FaceField<D>& u_new);
+// Each MAC component is carried along the same velocity it belongs to. With near_phi, only the
+// faces with a cell of near_phi < band on either side are computed and the others set to zero:
+// in the free-surface model every other face is overwritten by the extrapolation (or zeroed)
+// before anything reads it (LiquidSolver::advect).
+template <int D>
+void advect_velocity(const FaceField<D>& u, Real dt, bool cubic, FaceField<D>& u_new,
+                     const CellField<D>* near_phi = nullptr, Real band = 0);
 
 }  // namespace aq

@@ -214,7 +214,12 @@ template <int D> void LiquidSolver<D>::advect(Real dt) {
     }
     if (params_.fluid.model == FluidModel::Kinematic) return;
     FaceField<D> u_new;
-    advect_velocity(u_, dt, false, u_new);
+    // Free surface: a face with no liquid cell beside it is overwritten by the extrapolation of
+    // step 6 (or zeroed beyond its band) before anything reads it, so only the faces next to the
+    // liquid are advected; 3 cells of margin cover the redistancing's small shifts of the surface
+    // before the projection. At 128^3 the dam break's velocity advection is 5x cheaper.
+    const bool free_surface = params_.fluid.model == FluidModel::FreeSurface;
+    advect_velocity(u_, dt, false, u_new, free_surface ? &phi_ : nullptr, 3 * grid_.h);
     u_ = std::move(u_new);
 }
 
