@@ -9,7 +9,8 @@
 // solver assembles (free surface, two-phase at 1000:1, pure Neumann) is carried down consistently,
 // and a constant null space stays one. For the Laplacian it equals 2^D times the rediscretized
 // operator, which is what the cell-centred (bi/tri)linear transfers P (prolongation) and P^T
-// (restriction) expect. Smoothing is red-black Gauss-Seidel, symmetric (red-black before the
+// (restriction) expect; P's weights are scaled by the couplings (interpolation_weights), so that
+// air next to liquid at 1000:1 takes its own block's correction. Smoothing is red-black Gauss-Seidel, symmetric (red-black before the
 // coarse correction, black-red after), with extra sweeps on the cells next to a Dirichlet face or
 // a coefficient jump; the coarsest level is solved exactly by a dense Cholesky factorization, so
 // the V-cycle is a fixed symmetric positive operator, as CG needs.
@@ -32,8 +33,8 @@ namespace aq {
 struct MultigridOptions {
     // Symmetric red-black Gauss-Seidel sweeps before / after the coarse correction, on the finest
     // level and on the coarser ones (which cost 1/4 or 1/8 as much per sweep). Chosen by time to
-    // a solution (docs/performance.md): 4 finest sweeps take bub2d_256 from 22 iterations (2) to
-    // 14 in less time, 8 coarse ones save another iteration on the 3D and 2D free surface.
+    // a solution (docs/performance.md): 4 finest sweeps instead of 2 take bub2d_256 from 22
+    // iterations to 14 in less time; 8 coarse ones save another iteration on the free surface.
     int pre_sweeps = 4;
     int coarse_sweeps = 8;
     int boundary_sweeps = 2;   // extra sweeps on the cells next to a Dirichlet face or coefficient jump
@@ -48,7 +49,6 @@ public:
     void apply(const std::vector<Real>& r, std::vector<Real>& z) const override;
 
     int levels() const { return int(levels_.size()); }
-    const IVec<D>& level_res(int l) const { return levels_[size_t(l)].res; }
 
 private:
     struct Level {
