@@ -9,24 +9,20 @@ namespace aq {
 
 namespace {
 
-// Splits g into a base index (clamped so that base and base+1 are valid) and a fraction in [0,1].
-template <int D> void locate(const IVec<D>& res, const Vec<D>& g, IVec<D>& base, Vec<D>& frac) {
-    for (int a = 0; a < D; ++a) {
-        // A non-finite coordinate (a diverged velocity) samples the first point instead of reading
-        // out of bounds; the step's finiteness check then reports the divergence.
-        // x >= 0 after the clamp, so truncation is the floor (std::floor is a libm call on the
-        // baseline x86-64 target, and this is the hottest line of advection and particles).
-        const Real x = std::isfinite(g[a]) ? std::clamp(g[a], Real(0), Real(res[a] - 1)) : Real(0);
-        int i = std::min(int(x), std::max(res[a] - 2, 0));
-        base[a] = i;
-        frac[a] = res[a] > 1 ? x - i : 0;
-    }
+// Splits a grid coordinate along an axis of r samples into a base index (clamped so that i and
+// i + 1 are valid) and a fraction in [0, 1]. A non-finite coordinate (a diverged velocity) samples
+// the first point instead of reading out of bounds; the step's finiteness check then reports the
+// divergence. After the clamp x >= 0, so truncation is the floor (std::floor is a libm call on
+// the baseline x86-64 target, and this is the hottest line of advection and particles).
+inline void locate_axis(int r, Real g, int& i, Real& f) {
+    const Real x = std::isfinite(g) ? std::clamp(g, Real(0), Real(r - 1)) : Real(0);
+    i = std::min(int(x), std::max(r - 2, 0));
+    f = r > 1 ? x - i : 0;
 }
 
-
-}  // namespace
-
-namespace {
+template <int D> void locate(const IVec<D>& res, const Vec<D>& g, IVec<D>& base, Vec<D>& frac) {
+    for (int a = 0; a < D; ++a) locate_axis(res[a], g[a], base[a], frac[a]);
+}
 
 // Multilinear interpolation of data (resolution res) at grid coordinates g, the corners written
 // out: this is the innermost operation of every back-trace and particle step (docs/performance.md).
@@ -35,12 +31,8 @@ template <int D> Real linear_at(const Real* data, const IVec<D>& res, const Real
     Real f[D];
     for (int a = 0; a < D; ++a) {
         const int r = res[a];
-        // A non-finite coordinate (a diverged velocity) samples the first point instead of reading
-        // out of bounds; the step's finiteness check then reports the divergence. After the clamp
-        // x >= 0, so truncation is the floor (std::floor is a libm call on baseline x86-64).
-        const Real x = std::isfinite(g[a]) ? std::clamp(g[a], Real(0), Real(r - 1)) : Real(0);
-        const int i = std::min(int(x), std::max(r - 2, 0));
-        f[a] = r > 1 ? x - i : 0;
+        int i;
+        locate_axis(r, g[a], i, f[a]);
         stride[a] = r > 1 ? s : 0;  // an axis of one sample has no upper neighbour
         i0 += Index(i) * s;
         s *= r;

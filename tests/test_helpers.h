@@ -6,6 +6,8 @@
 
 #include <stdlib.h>
 
+#include <cmath>
+
 #include <filesystem>
 #include <string>
 #include <type_traits>
@@ -22,6 +24,21 @@ template <int D> Vec<D> off_center(Real x = 0.52, Real y = 0.47, Real z = 0.51) 
     c[1] = y;
     if constexpr (D == 3) c[2] = z;
     return c;
+}
+
+// A smooth field with plenty of divergence, zero on the walls (the projection and solver tests'
+// right-hand side).
+template <int D> FaceField<D> swirl(const GridShape<D>& g) {
+    FaceField<D> u(g);
+    const Real pi = std::acos(-1.0);
+    for (int a = 0; a < D; ++a)
+        for_each_face(g, a, [&](const IVec<D>& c, Index i) {
+            const Vec<D> x = g.face_center(a, c);
+            Real v = std::sin(pi * x[a]) * (1 + a);
+            for (int b = 0; b < D; ++b) v *= b == a ? 1 : std::cos(2 * pi * x[b] + 0.3 * a);
+            u.u[a][size_t(i)] = v;
+        });
+    return u;
 }
 
 // A fresh folder under /tmp for one test, removed with everything in it at the end.

@@ -17,20 +17,6 @@ using namespace aq;
 
 namespace {
 
-// A smooth field with plenty of divergence, zero on the walls.
-template <int D> FaceField<D> swirl(const GridShape<D>& g) {
-    FaceField<D> u(g);
-    const Real pi = std::acos(-1.0);
-    for (int a = 0; a < D; ++a)
-        for_each_face(g, a, [&](const IVec<D>& c, Index i) {
-            const Vec<D> x = g.face_center(a, c);
-            Real v = std::sin(pi * x[a]) * (1 + a);
-            for (int b = 0; b < D; ++b) v *= b == a ? 1 : std::cos(2 * pi * x[b] + 0.3 * a);
-            u.u[a][size_t(i)] = v;
-        });
-    return u;
-}
-
 template <int D> Shape<D> sphere(const Vec<D>& c, Real r, bool subtract = false) {
     Shape<D> s;
     s.kind = Shape<D>::Kind::Sphere;
@@ -61,7 +47,7 @@ template <int D> void assemble(Case kind, int n, PoissonSystem<D>& A) {
             shapes.push_back(sphere<D>(test::off_center<D>(0.15 + 0.17 * k, 0.2 + 0.05 * (k % 3), 0.5 - 0.04 * k), 0.05 + 0.01 * k, true));
     CellField<D> phi = shapes_sdf_field<D>(g, shapes);
     if (kind == Case::FullBox) phi.fill(-1);
-    const FaceField<D> u = swirl(g);
+    const FaceField<D> u = test::swirl(g);
     if (kind == Case::FreeSurface || kind == Case::FullBox)
         A.assemble_free_surface(phi, nullptr, u, 0.01, 1000, {}, 1e-3);
     else

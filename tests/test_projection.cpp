@@ -26,20 +26,6 @@ template <int D> SolveResult project(const CellField<D>& phi, FaceField<D>& u, R
     return r;
 }
 
-// A smooth field with plenty of divergence, zero on the walls.
-template <int D> FaceField<D> swirl(const GridShape<D>& g) {
-    FaceField<D> u(g);
-    const Real pi = std::acos(-1.0);
-    for (int a = 0; a < D; ++a)
-        for_each_face(g, a, [&](const IVec<D>& c, Index i) {
-            const Vec<D> x = g.face_center(a, c);
-            Real v = std::sin(pi * x[a]) * (1 + a);
-            for (int b = 0; b < D; ++b) v *= b == a ? 1 : std::cos(2 * pi * x[b] + 0.3 * a);
-            u.u[a][size_t(i)] = v;
-        });
-    return u;
-}
-
 }  // namespace
 
 TEST_CASE_TEMPLATE("projection leaves max |div u| <= 1e-6 max|u|/h", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
@@ -53,7 +39,7 @@ TEST_CASE_TEMPLATE("projection leaves max |div u| <= 1e-6 max|u|/h", DimT, std::
     drop.a = test::off_center<D>(0.5, 0.7, 0.5);
     drop.radius = 0.15;
     const CellField<D> phi = shapes_sdf_field<D>(g, {pool, drop});
-    FaceField<D> u = swirl(g);
+    FaceField<D> u = test::swirl(g);
     PoissonSystem<D> A;
     const SolveResult r = project(phi, u, 0.01, A);
     const Real div = A.max_divergence(u);
