@@ -90,6 +90,15 @@ const std::vector<CaseSpec>& cases() {
     return list;
 }
 
+// The mean of v without its first entry (all of v if that is all there is).
+double mean_after_first(const std::vector<double>& v) {
+    if (v.empty()) return 0;
+    const size_t first = v.size() > 1 ? 1 : 0;
+    double sum = 0;
+    for (size_t i = first; i < v.size(); ++i) sum += v[i];
+    return sum / double(v.size() - first);
+}
+
 double median(std::vector<double> v) {
     if (v.empty()) return 0;
     std::sort(v.begin(), v.end());
@@ -287,8 +296,17 @@ template <int D> bool run_step_case(const CaseSpec& spec, nlohmann::json& out) {
                         {"other", std::max(0.0, t - median(advect) - median(reinit) - median(control) - median(solve))}};
     out["control_pct"] = t > 0 ? 100 * median(control) / t : 0;
     out["step_iters_warm"] = median(iters);
-    std::fprintf(stderr, "  %zu steps: %.1f ms per step (median), solve %.1f ms, %g iterations warm\n", total.size(), t,
-                 median(solve), median(iters));
+    // The median leaves out the steps that also redistance (every reinit_every CFL steps) or
+    // reseed the particles; the mean over the steps after the first (which allocates the
+    // solver's storage and builds the multigrid hierarchy) carries their share.
+    const double t_mean = mean_after_first(total);
+    out["ms_per_step_mean"] = t_mean;
+    out["phases_ms_mean"] = {{"advect", mean_after_first(advect)}, {"reinit", mean_after_first(reinit)},
+                             {"control", mean_after_first(control)}, {"solve", mean_after_first(solve)},
+                             {"other", std::max(0.0, t_mean - mean_after_first(advect) - mean_after_first(reinit) -
+                                                         mean_after_first(control) - mean_after_first(solve))}};
+    std::fprintf(stderr, "  %zu steps: %.1f ms per step (median), %.1f (mean, redistancing included), solve %.1f ms, %g iterations warm\n",
+                 total.size(), t, t_mean, median(solve), median(iters));
     return solve_side_by_side<D>(session.solver().pressure_system(), spec.eigen, out);
 }
 
@@ -389,20 +407,20 @@ int run_bench(const BenchOptions& options) {
 
     // The table.
     std::printf("aquaform bench: %s, %d OpenMP threads, STREAM triad %.1f GB/s\n", machine_cpu().c_str(), threads, stream);
-    std::printf("%-10s %-12s %9s %8s %6s %9s %6s %9s %6s %7s %7s %8s\n", "case", "model", "ms/step", "solve", "iters",
+    std::printf("%-10s %-12s %9s %9s %8s %6s %9s %6s %9s %6s %7s %7s %8s\n", "case", "model", "ms/step", "mean", "solve", "iters",
                 "MIC(0)", "iters", "Eigen", "iters", "xMIC0", "xEigen", "GB/s");
     for (const auto& c : report["cases"]) {
         auto num = [&](const char* key) { return c.contains(key) && c[key].is_number() ? c[key].get<double>() : std::nan(""); };
         const auto& bl = c["baselines"];
         const bool ei = bl.contains("eigen_iccg");
-        std::printf("%-10s %-12s %9.1f %8.1f %6d %9.1f %6d %9.1f %6d %7.1f %7.1f %8.1f\n", c["name"].get<std::string>().c_str(),
-                    c["model"].get<std::string>().c_str(), num("ms_per_step"), num("ms_solve"), c["iters"].get<int>(),
+        std::printf("%-10s %-12s %9.1f %9.1f %8.1f %6d %9.1f %6d %9.1f %6d %7.1f %7.1f %8.1f\n", c["name"].get<std::string>().c_str(),
+                    c["model"].get<std::string>().c_str(), num("ms_per_step"), num("ms_per_step_mean"), num("ms_solve"), c["iters"].get<int>(),
                     bl["mic0_pcg"]["ms"].get<double>(), bl["mic0_pcg"]["iters"].get<int>(),
                     ei ? bl["eigen_iccg"]["ms"].get<double>() : std::nan(""), ei ? bl["eigen_iccg"]["iters"].get<int>() : 0,
                     num("speedup_vs_mic0"), num("speedup_vs_eigen"), num("stencil_gbs"));
     }
     std::printf("(solves: one cold start to a 1e-6 relative max-norm residual, set-up included; ms/step: median of a "
-                "short run; %.0f s in all)\n", report["wall_s"].get<double>());
+                "short run, mean: the same run's steps after the first, with the redistancing and reseeding; %.0f s in all)\n", report["wall_s"].get<double>());
     if (json_out.is_open()) {
         json_out << report.dump(2) << "\n";
         json_out.close();

@@ -1,6 +1,7 @@
 // Semi-Lagrangian advection (see advect.h).
 #include "advect.h"
 
+#include "big_array.h"
 #include "interpolate.h"
 
 #include <algorithm>
@@ -82,7 +83,8 @@ template <int D>
 void advect_velocity(const FaceField<D>& u, Real dt, bool cubic, FaceField<D>& u_new, const CellField<D>* near_phi,
                      Real band) {
     const GridShape<D>& g = u.shape;
-    u_new = FaceField<D>(g);
+    u_new.shape = g;  // storage kept from an earlier call is reused (the faces not advected are 0)
+    for (int a = 0; a < D; ++a) assign_large(u_new.u[a], size_t(g.n_faces(a)), Real(0));
     for (int a = 0; a < D; ++a) {
         for_each_face(g, a, [&](const IVec<D>& c, Index i) {
             if (near_phi) {

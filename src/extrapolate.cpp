@@ -8,17 +8,83 @@ namespace aq {
 
 namespace {
 
-// phi at the faces of one axis: the mean of the two cells (the one cell at a domain side).
-template <int D> std::vector<Real> phi_at_faces(const CellField<D>& phi, int a) {
+// phi at face c of axis a: the mean of the two cells (the one cell at a domain side).
+template <int D> inline Real phi_at_face(const CellField<D>& phi, int a, const IVec<D>& c) {
+    const IVec<D>& res = phi.shape.res;
+    Index i = c[D - 1], stride = 1;  // the flat cell index of c (one past the grid when c[a] = res[a])
+    for (int b = D - 2; b >= 0; --b) i = i * res[b] + c[b];
+    for (int b = 0; b < a; ++b) stride *= res[b];
+    const Index lo = c[a] > 0 ? i - stride : i, hi = c[a] < res[a] ? i : i - stride;
+    return 0.5 * (phi[lo] + phi[hi]);
+}
+
+// The faces of one axis to fill (not given, phi below the band), in rows along x of the box
+// that holds them: row r (flat over the box's other axes) has the faces start[r] .. start[r+1],
+// ascending in x. Each keeps its face index, its phi and its 2D neighbours' (index -1 beyond
+// the domain): phi does not change during the sweeps, so it is read from the grid only once.
+template <int D> struct FillRows {
+    IVec<D> lo, box;
+    std::vector<Index> start;
+    std::vector<Index> face;
+    std::vector<Real> phi;
+    std::vector<std::array<Index, 2 * D>> nb;
+    std::vector<std::array<Real, 2 * D>> nb_phi;
+    bool empty() const { return face.empty(); }
+};
+
+template <int D> FillRows<D> fill_rows(const CellField<D>& phi, int a, const std::vector<char>& given, Real band) {
     const GridShape<D>& g = phi.shape;
-    std::vector<Real> pf(static_cast<size_t>(g.n_faces(a)));
-    for_each_face(g, a, [&](const IVec<D>& c, Index i) {
-        IVec<D> lo = c, hi = c;
-        lo[a] = std::max(c[a] - 1, 0);
-        hi[a] = std::min(c[a], g.res[a] - 1);
-        pf[size_t(i)] = 0.5 * (phi(lo) + phi(hi));
+    const IVec<D> fr = g.face_res(a);
+    std::vector<char> to_fill(given.size());
+    // The flags and, per slab of the slowest axis, the box that holds them (in parallel).
+    const int n_k = fr[D - 1];
+    std::vector<IVec<D>> slab_lo(size_t(n_k), fr), slab_hi(size_t(n_k), IVec<D>::Constant(-1));
+    for_each_point<D>(fr, [&](const IVec<D>& c, Index i) {
+        if (given[size_t(i)] || !(phi_at_face(phi, a, c) < band)) return;
+        to_fill[size_t(i)] = 1;
+        IVec<D>& lo = slab_lo[size_t(c[D - 1])];
+        IVec<D>& hi = slab_hi[size_t(c[D - 1])];
+        lo = lo.cwiseMin(c);
+        hi = hi.cwiseMax(c);
     });
-    return pf;
+    FillRows<D> rows;
+    const size_t n_fill = size_t(std::count(to_fill.begin(), to_fill.end(), char(1)));
+    rows.face.reserve(n_fill);
+    rows.phi.reserve(n_fill);
+    rows.nb.reserve(n_fill);
+    rows.nb_phi.reserve(n_fill);
+    IVec<D> hi = IVec<D>::Constant(-1);
+    rows.lo = fr;
+    for (int k = 0; k < n_k; ++k) {
+        rows.lo = rows.lo.cwiseMin(slab_lo[size_t(k)]);
+        hi = hi.cwiseMax(slab_hi[size_t(k)]);
+    }
+    if ((hi.array() < rows.lo.array()).any()) return rows;  // nothing to fill along this axis
+    rows.box = hi - rows.lo + IVec<D>::Ones();
+    const Index n_rows = GridShape<D>::count(rows.box) / rows.box[0];
+    rows.start.assign(size_t(n_rows) + 1, 0);
+    for_each_point_swept<D>(rows.box, 0, [&](const IVec<D>& cb, Index k) {
+        const IVec<D> c = cb + rows.lo;
+        const Index i = GridShape<D>::flat(fr, c);
+        if (!to_fill[size_t(i)]) return;
+        std::array<Index, 2 * D> nb;
+        std::array<Real, 2 * D> nb_phi;
+        for (int b = 0; b < D; ++b)
+            for (int s = 0; s < 2; ++s) {
+                IVec<D> n = c;
+                n[b] += s == 0 ? -1 : 1;
+                const bool in = n[b] >= 0 && n[b] < fr[b];
+                nb[size_t(2 * b + s)] = in ? GridShape<D>::flat(fr, n) : -1;
+                nb_phi[size_t(2 * b + s)] = in ? phi_at_face(phi, a, n) : 0;
+            }
+        rows.face.push_back(i);
+        rows.phi.push_back(phi_at_face(phi, a, c));
+        rows.nb.push_back(nb);
+        rows.nb_phi.push_back(nb_phi);
+        ++rows.start[size_t(k / rows.box[0]) + 1];
+    });
+    for (Index r = 0; r < n_rows; ++r) rows.start[size_t(r) + 1] += rows.start[size_t(r)];
+    return rows;
 }
 
 }  // namespace
@@ -34,50 +100,54 @@ void extrapolate_faces(FaceField<D>& u, const CellField<D>& phi, std::array<std:
     const GridShape<D>& g = u.shape;
     const Real band = n_layers * g.h;
     constexpr int n_rounds = 2;  // 2 rounds of 2^D sweeps, as for the distance (Zhao 2005)
+    // The sweeps only ever change the faces to fill (not given, within the band), so each sweep
+    // visits just them, in the order a sweep over every face would: rows in the sweep's order,
+    // each row forwards or backwards. The same result as sweeping everything; the faces to fill
+    // are a thin shell, where the box around them was a sixth of the domain or more.
+    std::array<FillRows<D>, D> rows;
+    for (int a = 0; a < D; ++a) rows[size_t(a)] = fill_rows(phi, a, valid[a], band);
     // The axes are independent (each reads and writes its own faces), so they run in parallel;
     // the sweeps within one stay serial and in order, and the result is the same on any count.
 #pragma omp parallel for schedule(dynamic, 1)
     for (int a = 0; a < D; ++a) {
-        const IVec<D> fr = g.face_res(a);
-        const std::vector<Real> pf = phi_at_faces(phi, a);
-        const std::vector<char> given = valid[a];
+        const FillRows<D>& fill = rows[size_t(a)];
+        if (fill.empty()) continue;
         std::vector<char>& known = valid[a];
         std::vector<Real>& ua = u.u[a];
-        // The sweeps only ever change the faces to fill (not given, within the band), so they run
-        // over the box that holds those: the same result as sweeping everything, at a fraction
-        // of the cost where the liquid fills part of the domain (the 3D dam break: a sixth).
-        IVec<D> box_lo = fr, box_hi = IVec<D>::Constant(-1);
-        for_each_point_swept<D>(fr, 0, [&](const IVec<D>& c, Index i) {
-            if (given[size_t(i)] || !(pf[size_t(i)] < band)) return;
-            box_lo = box_lo.cwiseMin(c);
-            box_hi = box_hi.cwiseMax(c);
-        });
-        if ((box_hi.array() < box_lo.array()).any()) continue;  // nothing to fill along this axis
-        const IVec<D> box = box_hi - box_lo + IVec<D>::Ones();
+        // Upwind along each axis b: the known neighbour with the smaller phi, weighted by how
+        // much nearer the liquid it is.
+        auto update = [&](Index k) {
+            const Real pi = fill.phi[size_t(k)];
+            const std::array<Index, 2 * D>& nb = fill.nb[size_t(k)];
+            const std::array<Real, 2 * D>& nb_phi = fill.nb_phi[size_t(k)];
+            Real sum_w = 0, sum_wu = 0;
+            for (int b = 0; b < D; ++b) {
+                Real best = std::numeric_limits<Real>::max();
+                Index j_best = -1;
+                for (int s = 0; s < 2; ++s) {
+                    const Index j = nb[size_t(2 * b + s)];
+                    if (j < 0 || !known[size_t(j)]) continue;
+                    if (nb_phi[size_t(2 * b + s)] < best) { best = nb_phi[size_t(2 * b + s)]; j_best = j; }
+                }
+                if (j_best < 0 || !(best < pi)) continue;
+                const Real w = pi - best;
+                sum_w += w;
+                sum_wu += w * ua[size_t(j_best)];
+            }
+            if (sum_w > 0) {
+                const Index i = fill.face[size_t(k)];
+                ua[size_t(i)] = sum_wu / sum_w;
+                known[size_t(i)] = 1;
+            }
+        };
+        IVec<D> row_grid = fill.box;  // the box with its x axis collapsed
+        row_grid[0] = 1;
         for (int round = 0; round < n_rounds; ++round) {
             for (int dirs = 0; dirs < DimTraits<D>::n_corners; ++dirs) {
-                for_each_point_swept<D>(box, dirs, [&](const IVec<D>& cb, Index) {
-                    const IVec<D> c = cb + box_lo;
-                    const Index i = GridShape<D>::flat(fr, c);
-                    if (given[size_t(i)] || !(pf[size_t(i)] < band)) return;
-                    Real sum_w = 0, sum_wu = 0;
-                    for (int b = 0; b < D; ++b) {
-                        // Upwind neighbour along b: the known one with the smaller phi.
-                        Real best = std::numeric_limits<Real>::max();
-                        Index j_best = -1;
-                        for (int s = -1; s <= 1; s += 2) {
-                            IVec<D> nb = c;
-                            nb[b] += s;
-                            if (nb[b] < 0 || nb[b] >= fr[b]) continue;
-                            const Index j = GridShape<D>::flat(fr, nb);
-                            if (known[size_t(j)] && pf[size_t(j)] < best) { best = pf[size_t(j)]; j_best = j; }
-                        }
-                        if (j_best < 0 || !(best < pf[size_t(i)])) continue;
-                        const Real w = pf[size_t(i)] - best;
-                        sum_w += w;
-                        sum_wu += w * ua[size_t(j_best)];
-                    }
-                    if (sum_w > 0) { ua[size_t(i)] = sum_wu / sum_w; known[size_t(i)] = 1; }
+                const bool x_down = dirs & 1;
+                for_each_point_swept<D>(row_grid, dirs & ~1, [&](const IVec<D>&, Index r) {
+                    const Index k0 = fill.start[size_t(r)], k1 = fill.start[size_t(r) + 1];
+                    for (Index t = 0; t < k1 - k0; ++t) update(x_down ? k1 - 1 - t : k0 + t);
                 });
             }
         }

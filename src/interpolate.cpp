@@ -24,8 +24,24 @@ template <int D> void locate(const IVec<D>& res, const Vec<D>& g, IVec<D>& base,
     for (int a = 0; a < D; ++a) locate_axis(res[a], g[a], base[a], frac[a]);
 }
 
-// Multilinear interpolation of data (resolution res) at grid coordinates g, the corners written
-// out: this is the innermost operation of every back-trace and particle step (docs/performance.md).
+// The multilinear blend of the 2^D samples at d, with the strides to the upper neighbour along
+// each axis and the fractions f: the corners written out, since this is the innermost operation of
+// every back-trace and particle step (docs/performance.md). linear_at and sample_velocity share it,
+// so both give the same bits.
+template <int D> inline Real blend_corners(const Real* d, const Index* stride, const Real* f) {
+    if constexpr (D == 2) {
+        const Index sx = stride[0], sy = stride[1];
+        return (1 - f[0]) * (1 - f[1]) * d[0] + f[0] * (1 - f[1]) * d[sx] + (1 - f[0]) * f[1] * d[sy] +
+               f[0] * f[1] * d[sx + sy];
+    } else {
+        const Index sx = stride[0], sy = stride[1], sz = stride[2];
+        const Real gx = 1 - f[0], gy = 1 - f[1], gz = 1 - f[2];
+        return gz * (gy * (gx * d[0] + f[0] * d[sx]) + f[1] * (gx * d[sy] + f[0] * d[sx + sy])) +
+               f[2] * (gy * (gx * d[sz] + f[0] * d[sx + sz]) + f[1] * (gx * d[sy + sz] + f[0] * d[sx + sy + sz]));
+    }
+}
+
+// Multilinear interpolation of data (resolution res) at grid coordinates g.
 template <int D> Real linear_at(const Real* data, const IVec<D>& res, const Real* g) {
     Index i0 = 0, s = 1, stride[D];
     Real f[D];
@@ -37,17 +53,7 @@ template <int D> Real linear_at(const Real* data, const IVec<D>& res, const Real
         i0 += Index(i) * s;
         s *= r;
     }
-    const Real* d = data + i0;
-    if constexpr (D == 2) {
-        const Index sx = stride[0], sy = stride[1];
-        return (1 - f[0]) * (1 - f[1]) * d[0] + f[0] * (1 - f[1]) * d[sx] + (1 - f[0]) * f[1] * d[sy] +
-               f[0] * f[1] * d[sx + sy];
-    } else {
-        const Index sx = stride[0], sy = stride[1], sz = stride[2];
-        const Real gx = 1 - f[0], gy = 1 - f[1], gz = 1 - f[2];
-        return gz * (gy * (gx * d[0] + f[0] * d[sx]) + f[1] * (gx * d[sy] + f[0] * d[sx + sy])) +
-               f[2] * (gy * (gx * d[sz] + f[0] * d[sx + sz]) + f[1] * (gx * d[sy + sz] + f[0] * d[sx + sy + sz]));
-    }
+    return blend_corners<D>(data + i0, stride, f);
 }
 
 // Catmull-Rom weights of the samples at -1, 0, 1, 2 for a fraction t in [0, 1].
@@ -252,17 +258,31 @@ template <int D> Real sample_face_cubic(const FaceField<D>& u, int axis, const V
     return sample_cubic<D>(u.u[axis], u.shape.face_res(axis), face_coords(u.shape, axis, x));
 }
 
-// sample_face for each axis, with the grid coordinates computed once.
+// sample_face for each axis. Along an axis b a component a != b samples at the cell-centred
+// coordinate and a = b at the face coordinate (half a cell on), so each axis is located twice,
+// not D times: 2D clamps and floors instead of D^2, the same bits as D sample_face calls.
 template <int D> Vec<D> sample_velocity(const FaceField<D>& u, const Vec<D>& x) {
     const GridShape<D>& g = u.shape;
-    Real gx[D];
     const Real inv_h = 1 / g.h;
-    for (int a = 0; a < D; ++a) gx[a] = (x[a] - g.origin[a]) * inv_h - 0.5;
+    int ic[D], jf[D];
+    Real fc[D], ff[D];
+    for (int b = 0; b < D; ++b) {
+        const Real gc = (x[b] - g.origin[b]) * inv_h - 0.5;
+        locate_axis(g.res[b], gc, ic[b], fc[b]);
+        locate_axis(g.res[b] + 1, gc + 0.5, jf[b], ff[b]);
+    }
     Vec<D> v;
     for (int a = 0; a < D; ++a) {
-        Real ga[D];
-        for (int b = 0; b < D; ++b) ga[b] = b == a ? gx[b] + 0.5 : gx[b];
-        v[a] = linear_at<D>(u.u[a].data(), g.face_res(a), ga);
+        Index i0 = 0, s = 1, stride[D];
+        Real f[D];
+        for (int b = 0; b < D; ++b) {
+            const int r = g.res[b] + (a == b);
+            stride[b] = r > 1 ? s : 0;
+            i0 += Index(a == b ? jf[b] : ic[b]) * s;
+            f[b] = a == b ? ff[b] : fc[b];
+            s *= r;
+        }
+        v[a] = blend_corners<D>(u.u[a].data() + i0, stride, f);
     }
     return v;
 }

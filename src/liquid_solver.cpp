@@ -203,24 +203,22 @@ template <int D> bool LiquidSolver<D>::reinit_due(Real dt) {
 
 template <int D> void LiquidSolver<D>::advect(Real dt) {
     const bool cubic = params_.level_set.cubic_advection;
-    CellField<D> phi_new;
-    if (params_.level_set.maccormack) advect_scalar_maccormack(phi_, u_, dt, phi_new);
-    else advect_scalar(phi_, u_, dt, cubic, phi_new);
-    phi_ = std::move(phi_new);
+    if (params_.level_set.maccormack) advect_scalar_maccormack(phi_, u_, dt, phi_next_);
+    else advect_scalar(phi_, u_, dt, cubic, phi_next_);
+    std::swap(phi_, phi_next_);
     if (params_.particles.enabled) {
         // Enright et al. 2002 §3: the particles move with the same velocity, then repair phi.
         particles_.advect(u_, dt);
         particles_.correct(phi_, use_air_particles());
     }
     if (params_.fluid.model == FluidModel::Kinematic) return;
-    FaceField<D> u_new;
     // Free surface: a face with no liquid cell beside it is overwritten by the extrapolation of
     // step 6 (or zeroed beyond its band) before anything reads it, so only the faces next to the
     // liquid are advected; 3 cells of margin cover the redistancing's small shifts of the surface
     // before the projection. At 128^3 the dam break's velocity advection is 5x cheaper.
     const bool free_surface = params_.fluid.model == FluidModel::FreeSurface;
-    advect_velocity(u_, dt, false, u_new, free_surface ? &phi_ : nullptr, 3 * grid_.h);
-    u_ = std::move(u_new);
+    advect_velocity(u_, dt, false, u_next_, free_surface ? &phi_ : nullptr, 3 * grid_.h);
+    std::swap(u_, u_next_);
 }
 
 // Air particles correct only where the air's velocity is real: not in the free-surface model.
@@ -253,7 +251,9 @@ template <int D> void LiquidSolver<D>::apply_gravity(Real dt) {
     for (int a = 0; a < D; ++a) {
         const Real dv = dt * params_.fluid.gravity[a];
         if (dv == 0) continue;
-        for (Real& v : u_.u[a]) v += dv;
+        std::vector<Real>& ua = u_.u[a];
+#pragma omp parallel for schedule(static)
+        for (Index i = 0; i < Index(ua.size()); ++i) ua[size_t(i)] += dv;
     }
 }
 
@@ -347,9 +347,13 @@ template <int D> void LiquidSolver<D>::extrapolate_velocity() {
     const int layers = std::max(params_.level_set.extrapolation_layers, int(std::ceil(params_.cfl)) + 3);
     extrapolate_faces<D>(u_, phi_, valid, layers);
     // Faces beyond the extrapolated band keep stale values; zero them so they cannot blow up.
-    for (int a = 0; a < D; ++a)
-        for (size_t i = 0; i < valid[a].size(); ++i)
-            if (!valid[a][i]) u_.u[a][i] = 0;
+    for (int a = 0; a < D; ++a) {
+        const std::vector<char>& va = valid[a];
+        std::vector<Real>& ua = u_.u[a];
+#pragma omp parallel for schedule(static)
+        for (Index i = 0; i < Index(ua.size()); ++i)
+            if (!va[size_t(i)]) ua[size_t(i)] = 0;
+    }
 }
 
 template <int D> void LiquidSolver<D>::enforce_walls() {
@@ -357,9 +361,13 @@ template <int D> void LiquidSolver<D>::enforce_walls() {
     for (int a = 0; a < D; ++a) {
         if (params_.walls[a] == WallType::Open) continue;
         const IVec<D> fr = grid_.face_res(a);
-        for_each_point<D>(fr, [&](const IVec<D>& c, Index i) {
-            if (c[a] == 0 || c[a] == grid_.res[a]) u_.u[a][size_t(i)] = 0;
-        });
+        IVec<D> side = fr;  // the faces of one side: the face grid one layer thick along a
+        side[a] = 1;
+        for (const int layer : {0, grid_.res[a]})
+            for_each_point<D>(side, [&](IVec<D> c, Index) {
+                c[a] = layer;
+                u_.u[a][size_t(GridShape<D>::flat(fr, c))] = 0;
+            });
     }
 }
 

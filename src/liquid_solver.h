@@ -89,6 +89,10 @@ private:
     SolverParams<D> params_;
     CellField<D> phi_;
     FaceField<D> u_;
+    // The advection's outputs, swapped with phi_ and u_: their storage (tens of MB at 128^3) is
+    // reused from step to step instead of being faulted in afresh (docs/performance.md).
+    CellField<D> phi_next_;
+    FaceField<D> u_next_;
     CellField<D> p_;
     std::optional<CellField<D>> target_;
     std::optional<CellField<D>> control_target_;

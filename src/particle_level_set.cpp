@@ -89,16 +89,33 @@ template <int D> void ParticleLevelSet<D>::advect(const FaceField<D>& u, Real dt
     }
 }
 
-template <int D> Index ParticleLevelSet<D>::correct(CellField<D>& phi, bool use_air) const {
-    const GridShape<D>& g = phi.shape;
-    CellField<D> phi_plus = phi, phi_minus = phi;
-    Index n_escaped = 0;
-    for (size_t p = 0; p < x_.size(); ++p) {
-        const Real s = s_[p], r = r_[p];
+// The particles that have escaped (on the wrong side of phi by more than their radius), in
+// order. The test runs in parallel; it is the costly part, as few particles escape in a step.
+template <int D> std::vector<Index> ParticleLevelSet<D>::escaped(const CellField<D>& phi, bool use_air) const {
+    std::vector<char> out(x_.size(), 0);
+#pragma omp parallel for schedule(static)
+    for (Index p = 0; p < Index(x_.size()); ++p) {
+        const Real s = s_[size_t(p)];
         if (s > 0 && !use_air) continue;
-        const Vec<D>& x = x_[p];
-        if (s * sample(phi, x) >= -r) continue;  // not escaped: on its side, or within its radius
-        ++n_escaped;
+        out[size_t(p)] = !(s * sample(phi, x_[size_t(p)]) >= -r_[size_t(p)]);  // not within its radius on its side
+    }
+    std::vector<Index> list;
+    for (size_t p = 0; p < out.size(); ++p)
+        if (out[p]) list.push_back(Index(p));
+    return list;
+}
+
+template <int D> Index ParticleLevelSet<D>::correct(CellField<D>& phi, bool use_air) {
+    const GridShape<D>& g = phi.shape;
+    const std::vector<Index> esc = escaped(phi, use_air);
+    if (esc.empty()) return 0;
+    phi_plus_ = phi;
+    phi_minus_ = phi;
+    CellField<D>& phi_plus = phi_plus_;
+    CellField<D>& phi_minus = phi_minus_;
+    for (const Index p : esc) {
+        const Real s = s_[size_t(p)], r = r_[size_t(p)];
+        const Vec<D>& x = x_[size_t(p)];
         // The cells of the interpolation stencil around the particle take its sphere, s (r - |x - x_p|).
         const Vec<D> gx = cell_coords(g, x);
         for (int k = 0; k < DimTraits<D>::n_corners; ++k) {
@@ -109,30 +126,33 @@ template <int D> Index ParticleLevelSet<D>::correct(CellField<D>& phi, bool use_
             else phi_minus(c) = std::min(phi_minus(c), phi_p);
         }
     }
-    if (n_escaped == 0) return 0;
+#pragma omp parallel for schedule(static)
     for (Index i = 0; i < g.n_cells(); ++i)
         phi[i] = std::abs(phi_plus[i]) <= std::abs(phi_minus[i]) ? phi_plus[i] : phi_minus[i];
-    return n_escaped;
+    return Index(esc.size());
 }
 
 template <int D> void ParticleLevelSet<D>::adjust_radii(const CellField<D>& phi) {
     const Real h = phi.shape.h;
-    for (size_t p = 0; p < x_.size(); ++p) {
-        const Real sp = s_[p] * sample(phi, x_[p]);
+#pragma omp parallel for schedule(static)
+    for (Index p = 0; p < Index(x_.size()); ++p) {
+        const Real sp = s_[size_t(p)] * sample(phi, x_[size_t(p)]);
         if (sp < 0) continue;  // still escaped: keep its radius (it is an under-resolved feature)
-        r_[p] = std::clamp(sp, params_.r_min * h, params_.r_max * h);
+        r_[size_t(p)] = std::clamp(sp, params_.r_min * h, params_.r_max * h);
     }
 }
 
 template <int D> void ParticleLevelSet<D>::reseed(const CellField<D>& phi) {
     const GridShape<D>& g = phi.shape;
     const Real h = g.h;
+    // Far from the interface a particle carries no information; escaped ones near it stay.
+    std::vector<char> keep(x_.size());
+#pragma omp parallel for schedule(static)
+    for (Index p = 0; p < Index(x_.size()); ++p) keep[size_t(p)] = std::abs(sample(phi, x_[size_t(p)])) <= (params_.band + 1) * h;
     std::vector<int> count(size_t(g.n_cells()), 0);
     size_t kept = 0;
     for (size_t p = 0; p < x_.size(); ++p) {
-        const Real ph = sample(phi, x_[p]);
-        // Far from the interface a particle carries no information; escaped ones near it stay.
-        if (std::abs(ph) > (params_.band + 1) * h) continue;
+        if (!keep[p]) continue;
         x_[kept] = x_[p];
         r_[kept] = r_[p];
         s_[kept] = s_[p];

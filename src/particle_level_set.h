@@ -27,7 +27,7 @@ public:
     // With use_air = false only the liquid's particles act: in the free-surface model the air moves
     // with an extrapolated, unphysical velocity, so air particles that close into the liquid would
     // carve it away (Enright, Marschner, Fedkiw 2002 keep only the water side's corrections there).
-    Index correct(CellField<D>& phi, bool use_air = true) const;
+    Index correct(CellField<D>& phi, bool use_air = true);
     // After reinitialization (§3.3): radius = clamp(s phi(x), r_min, r_max) for particles that
     // have not escaped.
     void adjust_radii(const CellField<D>& phi);
@@ -42,6 +42,8 @@ public:
 
 private:
     int per_cell() const { return D == 2 ? params_.per_cell_2d : params_.per_cell_3d; }
+    // Indices of the particles outside their side of phi by more than their radius (§3.2).
+    std::vector<Index> escaped(const CellField<D>& phi, bool use_air) const;
     // Adds n particles to cell c of phi's grid.
     void add_particles(const CellField<D>& phi, const IVec<D>& c, int n);
 
@@ -50,6 +52,7 @@ private:
     std::vector<Real> r_;
     std::vector<std::int8_t> s_;   // +1 air side, -1 liquid side
     std::mt19937_64 rng_{20020101};  // fixed seed: runs are reproducible
+    CellField<D> phi_plus_, phi_minus_;  // correct()'s two fields, kept to reuse their storage
 };
 
 }  // namespace aq
