@@ -8,14 +8,25 @@ namespace aq {
 
 namespace {
 
-// phi at face c of axis a: the mean of the two cells (the one cell at a domain side).
-template <int D> inline Real phi_at_face(const CellField<D>& phi, int a, const IVec<D>& c) {
-    const IVec<D>& res = phi.shape.res;
+// The flat indices of the cells below and above face c of axis a (c - e_a and c), and whether
+// each is inside the grid. The index of the one outside is not to be read.
+template <int D> inline void face_cells(const IVec<D>& res, int a, const IVec<D>& c, Index& lo, Index& hi, bool& has_lo,
+                                        bool& has_hi) {
     Index i = c[D - 1], stride = 1;  // the flat cell index of c (one past the grid when c[a] = res[a])
     for (int b = D - 2; b >= 0; --b) i = i * res[b] + c[b];
     for (int b = 0; b < a; ++b) stride *= res[b];
-    const Index lo = c[a] > 0 ? i - stride : i, hi = c[a] < res[a] ? i : i - stride;
-    return 0.5 * (phi[lo] + phi[hi]);
+    lo = i - stride;
+    hi = i;
+    has_lo = c[a] > 0;
+    has_hi = c[a] < res[a];
+}
+
+// phi at face c of axis a: the mean of the two cells (the one cell at a domain side).
+template <int D> inline Real phi_at_face(const CellField<D>& phi, int a, const IVec<D>& c) {
+    Index lo, hi;
+    bool has_lo, has_hi;
+    face_cells<D>(phi.shape.res, a, c, lo, hi, has_lo, has_hi);
+    return 0.5 * (phi[has_lo ? lo : hi] + phi[has_hi ? hi : lo]);
 }
 
 // The faces of one axis to fill (not given, phi below the band), in rows along x of the box
@@ -160,11 +171,10 @@ template <int D> std::array<std::vector<char>, D> liquid_faces(const CellField<D
     for (int a = 0; a < D; ++a) {
         valid[a].assign(size_t(g.n_faces(a)), 0);
         for_each_face(g, a, [&](const IVec<D>& c, Index i) {
-            IVec<D> lo = c;
-            lo[a] -= 1;
-            const bool l = g.inside(lo) && phi(lo) < 0;
-            const bool r = g.inside(c) && phi(c) < 0;
-            valid[a][size_t(i)] = l || r;
+            Index lo, hi;
+            bool has_lo, has_hi;
+            face_cells<D>(g.res, a, c, lo, hi, has_lo, has_hi);
+            valid[a][size_t(i)] = (has_lo && phi[lo] < 0) || (has_hi && phi[hi] < 0);
         });
     }
     return valid;

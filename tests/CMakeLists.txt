@@ -10,6 +10,7 @@ add_executable(aquaform_tests
   test_still_water.cpp
   test_poisson_convergence.cpp
   test_multigrid.cpp
+  test_step_kernels.cpp
   test_frame_image.cpp
   test_marching_cubes.cpp
   test_simplex_mesh.cpp

@@ -414,6 +414,12 @@ TEST_CASE("cli: bench runs a named case into INTERFACE.md's JSON; a bad case or 
     CHECK(c["model"] == "free_surface");
     CHECK(c["residual"].get<double>() <= 1e-6);
     CHECK(c["iters"].get<int>() <= 12);  // issue #6's goal for the free surface
+    // The mean step carries the redistancing the median leaves out; its phases add up to it.
+    const double mean = c["ms_per_step_mean"].get<double>();
+    CHECK(mean > 0);
+    double phases = 0;
+    for (const auto& [name, ms] : c["phases_ms_mean"].items()) phases += ms.get<double>();
+    CHECK(phases == doctest::Approx(mean).epsilon(1e-9));
     for (const char* base : {"mic0_pcg", "eigen_iccg"}) {
         CHECK(c["baselines"][base]["residual"].get<double>() <= 1e-6);
         CHECK(c["baselines"][base]["iters"].get<int>() > 0);

@@ -1,0 +1,230 @@
+// The step's kernels that issue #6 made parallel or reordered: the fast sweeps of the
+// redistancing (rows skewed, planes pipelined over the threads), the velocity extrapolation (only
+// the faces to fill visited), the particles' escape tests, radii and reseeding. Each gives the
+// same bits on 1, 2 and 3 threads (3 on this 2-core machine also checks the pipeline when a thread
+// is descheduled), and the extrapolation is checked against the answer for a plane.
+#include "extrapolate.h"
+#include "level_set.h"
+#include "particle_level_set.h"
+#include "shapes.h"
+#include "test_helpers.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <vector>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+using namespace aq;
+
+namespace {
+
+// The zero level of a dam break's column with a drop above it: their signed distance, or (bent)
+// that scaled and bent so that phi is far from a distance and the sweeps have work everywhere.
+template <int D> CellField<D> column_and_drop(const GridShape<D>& g, bool bent = true) {
+    Shape<D> column, drop;
+    column.kind = Shape<D>::Kind::Box;
+    column.a = Vec<D>::Zero();
+    column.b = Vec<D>::Ones();
+    column.b[0] = 0.3;
+    column.b[1] = 0.45;
+    drop.kind = Shape<D>::Kind::Sphere;
+    drop.a = test::off_center<D>(0.62, 0.7, 0.55);
+    drop.radius = 0.14;
+    CellField<D> phi = shapes_sdf_field<D>(g, {column, drop});
+    if (bent)
+        for (Real& v : phi.data) v *= 1.3 + 0.2 * std::sin(40 * v);
+    return phi;
+}
+
+// f() run on 1, 2 and 3 threads (where there is OpenMP), in that order.
+template <class F> auto on_threads(F f) {
+    std::vector<decltype(f())> out;
+#ifdef _OPENMP
+    const int before = omp_get_max_threads();
+    for (int t : {1, 2, 3}) {
+        omp_set_num_threads(t);
+        out.push_back(f());
+    }
+    omp_set_num_threads(before);
+#else
+    out.push_back(f());
+#endif
+    return out;
+}
+
+template <class T> void check_all_equal(const std::vector<T>& runs) {
+    for (size_t k = 1; k < runs.size(); ++k) CHECK(runs[k] == runs[0]);
+}
+
+// The upwind extrapolation written the plain way, as it was before issue #6: phi at every face,
+// and each of the 2 x 2^D sweeps over every face of the grid. The oracle for the sweeps' order.
+template <int D> void extrapolate_plain(FaceField<D>& u, const CellField<D>& phi, std::array<std::vector<char>, D>& valid, int n_layers) {
+    const GridShape<D>& g = u.shape;
+    for (int a = 0; a < D; ++a) {
+        const IVec<D> fr = g.face_res(a);
+        std::vector<Real> pf(size_t(g.n_faces(a)));
+        for_each_point_swept<D>(fr, 0, [&](const IVec<D>& c, Index i) {
+            IVec<D> lo = c, hi = c;
+            lo[a] = std::max(c[a] - 1, 0);
+            hi[a] = std::min(c[a], g.res[a] - 1);
+            pf[size_t(i)] = 0.5 * (phi(lo) + phi(hi));
+        });
+        const std::vector<char> given = valid[a];
+        for (int round = 0; round < 2; ++round)
+            for (int dirs = 0; dirs < DimTraits<D>::n_corners; ++dirs)
+                for_each_point_swept<D>(fr, dirs, [&](const IVec<D>& c, Index i) {
+                    if (given[size_t(i)] || !(pf[size_t(i)] < n_layers * g.h)) return;
+                    Real sum_w = 0, sum_wu = 0;
+                    for (int b = 0; b < D; ++b) {
+                        Real best = std::numeric_limits<Real>::max();
+                        Index j_best = -1;
+                        for (int s = -1; s <= 1; s += 2) {
+                            IVec<D> nb = c;
+                            nb[b] += s;
+                            if (nb[b] < 0 || nb[b] >= fr[b]) continue;
+                            const Index j = GridShape<D>::flat(fr, nb);
+                            if (valid[a][size_t(j)] && pf[size_t(j)] < best) { best = pf[size_t(j)]; j_best = j; }
+                        }
+                        if (j_best < 0 || !(best < pf[size_t(i)])) continue;
+                        sum_w += pf[size_t(i)] - best;
+                        sum_wu += (pf[size_t(i)] - best) * u.u[a][size_t(j_best)];
+                    }
+                    if (sum_w > 0) { u.u[a][size_t(i)] = sum_wu / sum_w; valid[a][size_t(i)] = 1; }
+                });
+    }
+}
+
+}  // namespace
+
+TEST_CASE_TEMPLATE("velocity extrapolation visits the faces to fill in the order of a sweep over every face", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
+    constexpr int D = DimT::value;
+    const GridShape<D> g = test::unit_grid<D>(D == 2 ? 96 : 40);
+    CellField<D> phi = column_and_drop(g);
+    reinitialize(phi, 2, false);
+    const FaceField<D> u0 = test::swirl<D>(g);
+    FaceField<D> u = u0, u_plain = u0;
+    auto valid = liquid_faces(phi), valid_plain = valid;
+    extrapolate_faces<D>(u, phi, valid, 6);
+    extrapolate_plain<D>(u_plain, phi, valid_plain, 6);
+    int n_filled = 0;
+    for (int a = 0; a < D; ++a)
+        for (size_t i = 0; i < valid[a].size(); ++i) n_filled += valid[a][i] && u.u[a][i] != u0.u[a][i];
+    MESSAGE("D=" << D << ": " << n_filled << " faces filled");
+    CHECK(n_filled > 0);
+    CHECK(valid == valid_plain);
+    CHECK(u.u == u_plain.u);  // bit for bit: every face sees its neighbours as the plain order has them
+}
+
+TEST_CASE_TEMPLATE("redistancing gives the same bits on 1, 2 and 3 threads", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
+    constexpr int D = DimT::value;
+    const GridShape<D> g = test::unit_grid<D>(D == 2 ? 96 : 40);
+    const CellField<D> phi0 = column_and_drop(g);
+    for (const bool high_order : {false, true}) {
+        const auto runs = on_threads([&] {
+            CellField<D> phi = phi0;
+            reinitialize(phi, 2, high_order);
+            return phi.data;
+        });
+        check_all_equal(runs);
+        // It did redistance (the bent values moved towards the distance: the accuracy is
+        // test_level_set.cpp's), and no cell changed side.
+        const CellField<D> exact = column_and_drop(g, false);
+        Real moved = 0, err_before = 0, err_after = 0;  // mean |phi - distance| over the band
+        int flipped = 0, n_band = 0;
+        for (size_t i = 0; i < runs[0].size(); ++i) {
+            flipped += (runs[0][i] < 0) != (phi0.data[i] < 0);
+            moved = std::max(moved, std::abs(runs[0][i] - phi0.data[i]));
+            if (std::abs(exact.data[i]) < 6 * g.h) {
+                err_before += std::abs(phi0.data[i] - exact.data[i]);
+                err_after += std::abs(runs[0][i] - exact.data[i]);
+                ++n_band;
+            }
+        }
+        err_before /= n_band;
+        err_after /= n_band;
+        MESSAGE("D=" << D << " high_order=" << high_order << ": largest change " << moved / g.h << " h; mean distance error in the band "
+                     << err_before / g.h << " h before, " << err_after / g.h << " h after; " << flipped << " cells flipped");
+        CHECK(flipped == 0);
+        CHECK(err_after < 0.15 * g.h);  // 0.04 / 0.02 h in 2D, 0.10 / 0.07 h in 3D (the box's edges)
+    }
+}
+
+TEST_CASE_TEMPLATE("velocity extrapolation: a plane's values carried straight up, the same bits on 1, 2 and 3 threads", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
+    constexpr int D = DimT::value;
+    const int n = D == 2 ? 64 : 32;
+    const GridShape<D> g = test::unit_grid<D>(n);
+    // Liquid below y = 0.4: the upwind direction is straight down, so every face of the band
+    // takes the value of the highest liquid face of its column (Adalsteinsson & Sethian 1999).
+    CellField<D> phi(g);
+    for_each_cell(g, [&](const IVec<D>& c, Index i) { phi[i] = g.cell_center(c)[1] - 0.4; });
+    const FaceField<D> u0 = test::swirl<D>(g);
+    const int layers = 6;
+    const auto runs = on_threads([&] {
+        FaceField<D> u = u0;
+        auto valid = liquid_faces(phi);
+        extrapolate_faces<D>(u, phi, valid, layers);
+        return std::make_pair(u.u, valid);
+    });
+    check_all_equal(runs);
+    const auto& [u, valid] = runs[0];
+    const auto given = liquid_faces(phi);
+    Real worst = 0;
+    int filled = 0, beyond = 0;
+    for (int a = 0; a < D; ++a) {
+        const IVec<D> fr = g.face_res(a);
+        for_each_point_swept<D>(fr, 0, [&](const IVec<D>& c, Index i) {  // serial: it counts
+            if (given[a][size_t(i)]) return;
+            // phi at the face (the mean of its cells), as the extrapolation measures the band.
+            const Real y = g.face_center(a, c)[1];
+            const Real pf = a == 1 ? std::clamp(y, 0.5 * g.h, 1 - 0.5 * g.h) - 0.4 : y - 0.4;
+            if (pf >= layers * g.h - 1e-12) return;  // beyond the band: left alone
+            IVec<D> top = c;  // the highest liquid face below, in the same column
+            while (top[1] > 0 && !given[a][size_t(GridShape<D>::flat(fr, top))]) --top[1];
+            const Real want = u0.u[a][size_t(GridShape<D>::flat(fr, top))];
+            if (!valid[a][size_t(i)]) {
+                ++beyond;
+                return;
+            }
+            ++filled;
+            worst = std::max(worst, std::abs(u[a][size_t(i)] - want));
+        });
+    }
+    MESSAGE("D=" << D << ": " << filled << " faces filled, worst difference " << worst << ", " << beyond << " in the band left unfilled");
+    CHECK(filled > 0);
+    CHECK(beyond == 0);
+    CHECK(worst <= 1e-14);
+}
+
+TEST_CASE_TEMPLATE("particles: advection, escapes, radii and reseeding give the same bits on 1, 2 and 3 threads", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
+    constexpr int D = DimT::value;
+    const GridShape<D> g = test::unit_grid<D>(D == 2 ? 64 : 24);
+    CellField<D> phi0 = column_and_drop(g);
+    reinitialize(phi0, 2, false);
+    const FaceField<D> u = test::swirl<D>(g);
+    struct State {
+        std::vector<Vec<D>> x;
+        std::vector<Real> r, phi;
+        Index escaped;
+        bool operator==(const State& o) const { return x == o.x && r == o.r && phi == o.phi && escaped == o.escaped; }
+    };
+    const auto runs = on_threads([&] {
+        ParticleLevelSet<D> pls{ParticleLevelSetParams{}};
+        pls.seed(phi0);
+        CellField<D> phi = phi0;
+        Index escaped = 0;
+        for (int step = 0; step < 4; ++step) {
+            pls.advect(u, 0.02);  // up to about a cell a step
+            escaped += pls.correct(phi, true);
+        }
+        pls.adjust_radii(phi);
+        pls.reseed(phi);
+        return State{pls.positions(), pls.radii(), phi.data, escaped};
+    });
+    check_all_equal(runs);
+    MESSAGE("D=" << D << ": " << runs[0].x.size() << " particles, " << runs[0].escaped << " escapes used");
+    CHECK(runs[0].escaped > 0);  // the correction did run
+}
