@@ -2,6 +2,7 @@
 #include "level_set.h"
 
 #include "interpolate.h"
+#include "ordered_sum.h"
 
 #include <algorithm>
 #include <atomic>
@@ -440,15 +441,14 @@ template <int D> Overlap overlap(const CellField<D>& phi, const CellField<D>* ph
     constexpr int n_sub = 4;
     constexpr int n_samples = D == 2 ? 16 : 64;
     const Real cell = g.cell_volume();
-    Real va = 0, vb = 0, vab = 0;
-#pragma omp parallel for reduction(+ : va, vb, vab) schedule(static)
-    for (Index i = 0; i < g.n_cells(); ++i) {
+    // The volumes of phi < 0, of phiT < 0 and of both.
+    const std::array<Real, 3> vol = ordered_sums<3>(g.n_cells(), [&](Index i, std::array<Real, 3>& v) {
         const IVec<D> c = g.coord(i);
         const Real pa = phi[i], pb = phi_target ? (*phi_target)[i] : std::numeric_limits<Real>::infinity();
         if (std::abs(pa) >= near && std::abs(pb) >= near) {
             const bool ia = pa < 0, ib = pb < 0;
-            va += ia * cell; vb += ib * cell; vab += (ia && ib) * cell;
-            continue;
+            v[0] += ia * cell; v[1] += ib * cell; v[2] += (ia && ib) * cell;
+            return;
         }
         const Vec<D> lo = g.cell_center(c).array() - 0.5 * g.h;
         // A field whose 3^D cells around c (the corners of every sample's interpolation) are all
@@ -465,9 +465,9 @@ template <int D> Overlap overlap(const CellField<D>& phi, const CellField<D>* ph
             const bool ib = sb != 0 ? sb < 0 : sample(*phi_target, x) < 0;
             na += ia; nb += ib; nab += ia && ib;
         }
-        va += cell * na / n_samples; vb += cell * nb / n_samples; vab += cell * nab / n_samples;
-    }
-    return {va, vb, vab};
+        v[0] += cell * na / n_samples; v[1] += cell * nb / n_samples; v[2] += cell * nab / n_samples;
+    });
+    return {vol[0], vol[1], vol[2]};
 }
 
 template <int D> Real liquid_volume(const CellField<D>& phi) { return overlap<D>(phi, nullptr).a; }

@@ -383,13 +383,17 @@ template <int D> void LiquidSolver<D>::measure(StepMetrics& m, const std::vector
     // too (INTERFACE.md: "the sum over fluid cells"; spurious currents live on both sides).
     const bool both = params_.fluid.model == FluidModel::TwoPhase;
     const Real cell = grid_.cell_volume();
-    Real ke = 0, vmax = 0;
-    int bad = 0;  // non-finite phi or velocity somewhere
-    const Index n_slab = grid_.n_cells() / grid_.res[D - 1];
-#pragma omp parallel for reduction(+ : ke, bad) reduction(max : vmax) schedule(static)
-    for (int k = 0; k < grid_.res[D - 1]; ++k) {
+    // Per slab of the slowest axis, then summed in slab order: the same bits on any thread count.
+    const int n_k = grid_.res[D - 1];
+    std::vector<Real> ke_k(size_t(n_k), 0), vmax_k(size_t(n_k), 0);
+    std::vector<int> bad_k(size_t(n_k), 0);  // non-finite phi or velocity
+    const Index n_slab = grid_.n_cells() / n_k;
+#pragma omp parallel for schedule(static)
+    for (int k = 0; k < n_k; ++k) {
         IVec<D> c = IVec<D>::Zero();
         c[D - 1] = k;
+        Real ke = 0, vmax = 0;
+        int bad = 0;
         for (Index j = 0; j < n_slab; ++j) {
             const Index i = Index(k) * n_slab + j;
             if (j > 0)
@@ -407,6 +411,16 @@ template <int D> void LiquidSolver<D>::measure(StepMetrics& m, const std::vector
             ke += 0.5 * rho * v.squaredNorm() * cell;
             vmax = std::max(vmax, v.norm());
         }
+        ke_k[size_t(k)] = ke;
+        vmax_k[size_t(k)] = vmax;
+        bad_k[size_t(k)] = bad;
+    }
+    Real ke = 0, vmax = 0;
+    int bad = 0;
+    for (int k = 0; k < n_k; ++k) {
+        ke += ke_k[size_t(k)];
+        vmax = std::max(vmax, vmax_k[size_t(k)]);
+        bad += bad_k[size_t(k)];
     }
     const bool finite = bad == 0;
     m.kinetic_energy = ke;

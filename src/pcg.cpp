@@ -3,6 +3,7 @@
 
 #include "big_array.h"
 #include "multigrid.h"
+#include "ordered_sum.h"
 
 #include <algorithm>
 #include <chrono>
@@ -16,21 +17,16 @@ namespace {
 // The CG vectors are zero off the unknowns by construction (b, A x and both preconditioners'
 // outputs are), so the kernels run over every entry without a test.
 Real dot(const std::vector<Real>& x, const std::vector<Real>& y) {
-    Real s = 0;
-#pragma omp parallel for reduction(+ : s) schedule(static)
-    for (Index i = 0; i < Index(x.size()); ++i) s += x[size_t(i)] * y[size_t(i)];
-    return s;
+    return ordered_sums<1>(Index(x.size()), [&](Index i, std::array<Real, 1>& s) { s[0] += x[size_t(i)] * y[size_t(i)]; })[0];
 }
 
 // Two dot products with x in one pass.
 std::pair<Real, Real> dot2(const std::vector<Real>& x, const std::vector<Real>& y, const std::vector<Real>& w) {
-    Real s = 0, t = 0;
-#pragma omp parallel for reduction(+ : s, t) schedule(static)
-    for (Index i = 0; i < Index(x.size()); ++i) {
-        s += x[size_t(i)] * y[size_t(i)];
-        t += x[size_t(i)] * w[size_t(i)];
-    }
-    return {s, t};
+    const std::array<Real, 2> st = ordered_sums<2>(Index(x.size()), [&](Index i, std::array<Real, 2>& s) {
+        s[0] += x[size_t(i)] * y[size_t(i)];
+        s[1] += x[size_t(i)] * w[size_t(i)];
+    });
+    return {st[0], st[1]};
 }
 
 Real max_abs(const std::vector<Real>& x) {

@@ -4,6 +4,7 @@
 // same bits on 1, 2 and 3 threads (3 on this 2-core machine also checks the pipeline when a thread
 // is descheduled), and the extrapolation is checked against the answer for a plane.
 #include "extrapolate.h"
+#include "liquid_solver.h"
 #include "level_set.h"
 #include "particle_level_set.h"
 #include "shapes.h"
@@ -228,3 +229,35 @@ TEST_CASE_TEMPLATE("particles: advection, escapes, radii and reseeding give the 
     MESSAGE("D=" << D << ": " << runs[0].x.size() << " particles, " << runs[0].escaped << " escapes used");
     CHECK(runs[0].escaped > 0);  // the correction did run
 }
+
+#ifdef _OPENMP
+TEST_CASE_TEMPLATE("a run gives the same bits twice on 3 threads (sums add the threads' shares in order)", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
+    constexpr int D = DimT::value;
+    const GridShape<D> g = test::unit_grid<D>(D == 2 ? 64 : 24);
+    SolverParams<D> p;
+    p.fluid.gravity[1] = -9.81;
+    const CellField<D> phi0 = column_and_drop(g, false);
+    struct Run {
+        std::vector<Real> phi, metrics;
+        std::array<std::vector<Real>, D> u;
+        bool operator==(const Run& o) const { return phi == o.phi && metrics == o.metrics && u == o.u; }
+    };
+    auto run = [&] {
+        LiquidSolver<D> s(g, p);
+        s.set_liquid(phi0);
+        Run r;
+        for (int k = 0; k < 12; ++k) {
+            const StepMetrics m = s.step(s.max_dt());
+            r.metrics.insert(r.metrics.end(), {m.volume, m.kinetic_energy, m.max_speed, m.cg_residual, Real(m.cg_iters)});
+        }
+        r.phi = s.phi().data;
+        r.u = s.velocity().u;
+        return r;
+    };
+    const int before = omp_get_max_threads();
+    omp_set_num_threads(3);
+    const Run a = run(), b = run();
+    omp_set_num_threads(before);
+    CHECK(a == b);
+}
+#endif
