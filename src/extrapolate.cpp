@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <utility>
 
 namespace aq {
 
@@ -43,14 +44,44 @@ template <int D> struct FillRows {
     bool empty() const { return face.empty(); }
 };
 
-template <int D> FillRows<D> fill_rows(const CellField<D>& phi, int a, const std::vector<char>& given, Real band) {
+// The box of the cells where phi < band (lo > hi along some axis if there are none).
+template <int D> std::pair<IVec<D>, IVec<D>> cells_below(const CellField<D>& phi, Real band) {
+    const GridShape<D>& g = phi.shape;
+    const int n_k = g.res[D - 1];
+    std::vector<IVec<D>> slab_lo(size_t(n_k), g.res), slab_hi(size_t(n_k), IVec<D>::Constant(-1));
+    for_each_cell(g, [&](const IVec<D>& c, Index i) {
+        if (!(phi[i] < band)) return;
+        IVec<D>& lo = slab_lo[size_t(c[D - 1])];
+        IVec<D>& hi = slab_hi[size_t(c[D - 1])];
+        lo = lo.cwiseMin(c);
+        hi = hi.cwiseMax(c);
+    });
+    IVec<D> lo = g.res, hi = IVec<D>::Constant(-1);
+    for (int k = 0; k < n_k; ++k) {
+        lo = lo.cwiseMin(slab_lo[size_t(k)]);
+        hi = hi.cwiseMax(slab_hi[size_t(k)]);
+    }
+    return {lo, hi};
+}
+
+template <int D>
+FillRows<D> fill_rows(const CellField<D>& phi, int a, const std::vector<char>& given, Real band,
+                      const std::pair<IVec<D>, IVec<D>>& near) {
     const GridShape<D>& g = phi.shape;
     const IVec<D> fr = g.face_res(a);
     std::vector<char> to_fill(given.size());
+    FillRows<D> rows;
+    // A face's phi is the mean of its cells', so a face to fill has a cell with phi < band: only
+    // the faces of the box of those cells are looked at.
+    IVec<D> scan_lo = near.first, scan_hi = near.second;
+    scan_hi[a] += 1;
+    if ((scan_hi.array() < scan_lo.array()).any()) return rows;
     // The flags and, per slab of the slowest axis, the box that holds them (in parallel).
     const int n_k = fr[D - 1];
     std::vector<IVec<D>> slab_lo(size_t(n_k), fr), slab_hi(size_t(n_k), IVec<D>::Constant(-1));
-    for_each_point<D>(fr, [&](const IVec<D>& c, Index i) {
+    for_each_point<D>(IVec<D>(scan_hi - scan_lo + IVec<D>::Ones()), [&](const IVec<D>& cs, Index) {
+        const IVec<D> c = cs + scan_lo;
+        const Index i = GridShape<D>::flat(fr, c);
         if (given[size_t(i)] || !(phi_at_face(phi, a, c) < band)) return;
         to_fill[size_t(i)] = 1;
         IVec<D>& lo = slab_lo[size_t(c[D - 1])];
@@ -58,12 +89,6 @@ template <int D> FillRows<D> fill_rows(const CellField<D>& phi, int a, const std
         lo = lo.cwiseMin(c);
         hi = hi.cwiseMax(c);
     });
-    FillRows<D> rows;
-    const size_t n_fill = size_t(std::count(to_fill.begin(), to_fill.end(), char(1)));
-    rows.face.reserve(n_fill);
-    rows.phi.reserve(n_fill);
-    rows.nb.reserve(n_fill);
-    rows.nb_phi.reserve(n_fill);
     IVec<D> hi = IVec<D>::Constant(-1);
     rows.lo = fr;
     for (int k = 0; k < n_k; ++k) {
@@ -72,29 +97,48 @@ template <int D> FillRows<D> fill_rows(const CellField<D>& phi, int a, const std
     }
     if ((hi.array() < rows.lo.array()).any()) return rows;  // nothing to fill along this axis
     rows.box = hi - rows.lo + IVec<D>::Ones();
-    const Index n_rows = GridShape<D>::count(rows.box) / rows.box[0];
+    // The rows of the box are independent: count each row's faces, place the rows by a prefix
+    // sum, then fill them, both in parallel.
+    IVec<D> row_grid = rows.box;
+    row_grid[0] = 1;
+    const Index n_rows = GridShape<D>::count(row_grid);
+    const int nx = rows.box[0];
+    auto row_start_face = [&](const IVec<D>& rc) {  // flat face index of the row's first box face
+        return GridShape<D>::flat(fr, IVec<D>(rc + rows.lo));
+    };
     rows.start.assign(size_t(n_rows) + 1, 0);
-    for_each_point_swept<D>(rows.box, 0, [&](const IVec<D>& cb, Index k) {
-        const IVec<D> c = cb + rows.lo;
-        const Index i = GridShape<D>::flat(fr, c);
-        if (!to_fill[size_t(i)]) return;
-        std::array<Index, 2 * D> nb;
-        std::array<Real, 2 * D> nb_phi;
-        for (int b = 0; b < D; ++b)
-            for (int s = 0; s < 2; ++s) {
-                IVec<D> n = c;
-                n[b] += s == 0 ? -1 : 1;
-                const bool in = n[b] >= 0 && n[b] < fr[b];
-                nb[size_t(2 * b + s)] = in ? GridShape<D>::flat(fr, n) : -1;
-                nb_phi[size_t(2 * b + s)] = in ? phi_at_face(phi, a, n) : 0;
-            }
-        rows.face.push_back(i);
-        rows.phi.push_back(phi_at_face(phi, a, c));
-        rows.nb.push_back(nb);
-        rows.nb_phi.push_back(nb_phi);
-        ++rows.start[size_t(k / rows.box[0]) + 1];
+    for_each_point<D>(row_grid, [&](const IVec<D>& rc, Index r) {
+        const char* f = to_fill.data() + row_start_face(rc);
+        Index n = 0;
+        for (int x = 0; x < nx; ++x) n += f[x];
+        rows.start[size_t(r) + 1] = n;
     });
     for (Index r = 0; r < n_rows; ++r) rows.start[size_t(r) + 1] += rows.start[size_t(r)];
+    const size_t n_fill = size_t(rows.start.back());
+    rows.face.resize(n_fill);
+    rows.phi.resize(n_fill);
+    rows.nb.resize(n_fill);
+    rows.nb_phi.resize(n_fill);
+    for_each_point<D>(row_grid, [&](const IVec<D>& rc, Index r) {
+        Index k = rows.start[size_t(r)];
+        const Index i0 = row_start_face(rc);
+        IVec<D> c = rc + rows.lo;
+        for (int x = 0; x < nx; ++x) {
+            if (!to_fill[size_t(i0 + x)]) continue;
+            c[0] = rows.lo[0] + x;
+            for (int b = 0; b < D; ++b)
+                for (int s = 0; s < 2; ++s) {
+                    IVec<D> n = c;
+                    n[b] += s == 0 ? -1 : 1;
+                    const bool in = n[b] >= 0 && n[b] < fr[b];
+                    rows.nb[size_t(k)][size_t(2 * b + s)] = in ? GridShape<D>::flat(fr, n) : -1;
+                    rows.nb_phi[size_t(k)][size_t(2 * b + s)] = in ? phi_at_face(phi, a, n) : 0;
+                }
+            rows.face[size_t(k)] = i0 + x;
+            rows.phi[size_t(k)] = phi_at_face(phi, a, c);
+            ++k;
+        }
+    });
     return rows;
 }
 
@@ -116,7 +160,8 @@ void extrapolate_faces(FaceField<D>& u, const CellField<D>& phi, std::array<std:
     // each row forwards or backwards. The same result as sweeping everything; the faces to fill
     // are a thin shell, where the box around them was a sixth of the domain or more.
     std::array<FillRows<D>, D> rows;
-    for (int a = 0; a < D; ++a) rows[size_t(a)] = fill_rows(phi, a, valid[a], band);
+    const auto near = cells_below(phi, band);
+    for (int a = 0; a < D; ++a) rows[size_t(a)] = fill_rows(phi, a, valid[a], band, near);
     // The axes are independent (each reads and writes its own faces), so they run in parallel;
     // the sweeps within one stay serial and in order, and the result is the same on any count.
 #pragma omp parallel for schedule(dynamic, 1)
