@@ -258,9 +258,10 @@ template <int D> Real sample_face_cubic(const FaceField<D>& u, int axis, const V
     return sample_cubic<D>(u.u[axis], u.shape.face_res(axis), face_coords(u.shape, axis, x));
 }
 
-// sample_face for each axis. Along an axis b a component a != b samples at the cell-centred
-// coordinate and a = b at the face coordinate (half a cell on), so each axis is located twice,
-// not D times: 2D clamps and floors instead of D^2, the same bits as D sample_face calls.
+// sample_face for each axis (up to round-off: this multiplies by 1/h where face_coords divides
+// by h). Along an axis b a component a != b samples at the cell-centred coordinate and a = b at
+// the face coordinate (half a cell on), so each axis is located twice, not D times: 2D clamps
+// and floors instead of D^2, with the bits of the D multilinear samples it replaced.
 template <int D> Vec<D> sample_velocity(const FaceField<D>& u, const Vec<D>& x) {
     const GridShape<D>& g = u.shape;
     const Real inv_h = 1 / g.h;

@@ -251,8 +251,10 @@ void sweep_distance(std::vector<Real>& d, const std::vector<char>& fixed, const 
             for (int b0 = 0; b0 < n_blocks; b0 += k_sync) {
                 const int b1 = std::min(b0 + k_sync, n_blocks);
                 if (q > 0)
-                    for (int spins = 0; blocks_done[size_t(q - 1)].load(std::memory_order_acquire) < b1; ++spins)
-                        if (spins > 256) std::this_thread::yield();  // the other plane's thread is behind
+                    for (int spins = 0; blocks_done[size_t(q - 1)].load(std::memory_order_acquire) < b1;) {
+                        if (spins < 256) ++spins;
+                        else std::this_thread::yield();  // the other plane's thread is behind
+                    }
                 for (int b = b0; b < b1; ++b) do_block(plane_base, b, has_lo, has_hi);
                 blocks_done[size_t(q)].store(b1, std::memory_order_release);
             }
@@ -416,8 +418,10 @@ template <int D> std::vector<Crossing<D>> interface_crossings(const CellField<D>
 
 namespace {
 
-// -1 if phi < 0 at all the 3^D cells around c (clamped to the grid), 1 if phi >= 0 at all of
-// them, 0 if they differ.
+// -1 if phi is negative at all the 3^D cells around c (clamped to the grid), 1 if it is not
+// negative at any of them, 0 otherwise. Negative counts only if finite and far from underflow:
+// a weight times -inf at a clamped side is NaN, and a weight times a subnormal can round to -0,
+// either of which the samples would not count as inside.
 template <int D> int neighbourhood_sign(const CellField<D>& phi, const IVec<D>& c) {
     const GridShape<D>& g = phi.shape;
     IVec<D> lo, hi;
@@ -425,12 +429,14 @@ template <int D> int neighbourhood_sign(const CellField<D>& phi, const IVec<D>& 
         lo[a] = std::max(c[a] - 1, 0);
         hi[a] = std::min(c[a] + 1, g.res[a] - 1);
     }
-    int n_neg = 0, n = 0;
+    int n_neg = 0, n_not = 0, n = 0;
     for_each_in_box<D>(lo, hi, [&](const IVec<D>& q) {
-        n_neg += phi(q) < 0;
+        const Real v = phi(q);
+        n_neg += std::isfinite(v) && v < -1e-290;
+        n_not += !(v < 0);
         ++n;
     });
-    return n_neg == n ? -1 : n_neg == 0 ? 1 : 0;
+    return n_neg == n ? -1 : n_not == n ? 1 : 0;
 }
 
 }  // namespace

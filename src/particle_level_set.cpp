@@ -148,7 +148,7 @@ template <int D> void ParticleLevelSet<D>::reseed(const CellField<D>& phi) {
     // Far from the interface a particle carries no information; escaped ones near it stay.
     std::vector<char> keep(x_.size());
 #pragma omp parallel for schedule(static)
-    for (Index p = 0; p < Index(x_.size()); ++p) keep[size_t(p)] = std::abs(sample(phi, x_[size_t(p)])) <= (params_.band + 1) * h;
+    for (Index p = 0; p < Index(x_.size()); ++p) keep[size_t(p)] = !(std::abs(sample(phi, x_[size_t(p)])) > (params_.band + 1) * h);
     std::vector<int> count(size_t(g.n_cells()), 0);
     size_t kept = 0;
     for (size_t p = 0; p < x_.size(); ++p) {

@@ -4,6 +4,7 @@
 // same bits on 1, 2 and 3 threads (3 on this 2-core machine also checks the pipeline when a thread
 // is descheduled), and the extrapolation is checked against the answer for a plane.
 #include "extrapolate.h"
+#include "interpolate.h"
 #include "liquid_solver.h"
 #include "level_set.h"
 #include "particle_level_set.h"
@@ -101,23 +102,109 @@ template <int D> void extrapolate_plain(FaceField<D>& u, const CellField<D>& phi
 
 }  // namespace
 
+// Grids of the tests that check against a plain version: a fine one, and thin ones with one or
+// two cells along an axis (where the index arithmetic's side cases meet).
+template <int D> std::vector<GridShape<D>> oracle_grids() {
+    std::vector<IVec<D>> res;
+    if constexpr (D == 2) res = {IVec<D>(96, 96), IVec<D>(7, 2), IVec<D>(1, 6), IVec<D>(2, 9)};
+    else res = {IVec<D>(40, 40, 40), IVec<D>(5, 1, 4), IVec<D>(2, 3, 2), IVec<D>(6, 7, 1)};
+    std::vector<GridShape<D>> out;
+    for (const IVec<D>& r : res) out.emplace_back(r, 1.0 / r.maxCoeff());
+    return out;
+}
+
 TEST_CASE_TEMPLATE("velocity extrapolation visits the faces to fill in the order of a sweep over every face", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
     constexpr int D = DimT::value;
-    const GridShape<D> g = test::unit_grid<D>(D == 2 ? 96 : 40);
-    CellField<D> phi = column_and_drop(g);
-    reinitialize(phi, 2, false);
-    const FaceField<D> u0 = test::swirl<D>(g);
-    FaceField<D> u = u0, u_plain = u0;
-    auto valid = liquid_faces(phi), valid_plain = valid;
-    extrapolate_faces<D>(u, phi, valid, 6);
-    extrapolate_plain<D>(u_plain, phi, valid_plain, 6);
-    int n_filled = 0;
-    for (int a = 0; a < D; ++a)
-        for (size_t i = 0; i < valid[a].size(); ++i) n_filled += valid[a][i] && u.u[a][i] != u0.u[a][i];
-    MESSAGE("D=" << D << ": " << n_filled << " faces filled");
-    CHECK(n_filled > 0);
-    CHECK(valid == valid_plain);
-    CHECK(u.u == u_plain.u);  // bit for bit: every face sees its neighbours as the plain order has them
+    for (const GridShape<D>& g : oracle_grids<D>()) {
+        CellField<D> phi = column_and_drop(g);
+        reinitialize(phi, 2, false);
+        const FaceField<D> u0 = test::swirl<D>(g);
+        FaceField<D> u = u0, u_plain = u0;
+        auto valid = liquid_faces(phi), valid_plain = valid;
+        extrapolate_faces<D>(u, phi, valid, 6);
+        extrapolate_plain<D>(u_plain, phi, valid_plain, 6);
+        int n_filled = 0;
+        for (int a = 0; a < D; ++a)
+            for (size_t i = 0; i < valid[a].size(); ++i) n_filled += valid[a][i] && u.u[a][i] != u0.u[a][i];
+        MESSAGE("D=" << D << " res " << g.res.transpose() << ": " << n_filled << " faces filled");
+        if (g.res.minCoeff() > 8) CHECK(n_filled > 0);
+        CHECK(valid == valid_plain);
+        CHECK(u.u == u_plain.u);  // bit for bit: every face sees its neighbours as the plain order has them
+    }
+}
+
+TEST_CASE_TEMPLATE("sample_velocity is sample_face along each axis, up to round-off, on fine and thin grids", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
+    constexpr int D = DimT::value;
+    for (const GridShape<D>& g : oracle_grids<D>()) {
+        const FaceField<D> u = test::swirl<D>(g);
+        Real worst = 0, scale = 0;
+        for (int a = 0; a < D; ++a)
+            for (Real v : u.u[a]) scale = std::max(scale, std::abs(v));
+        // Points inside and up to a cell outside the domain (the samplers clamp), off any lattice.
+        for (int k = 0; k < 2000; ++k) {
+            Vec<D> x;
+            for (int a = 0; a < D; ++a) x[a] = g.origin[a] + (std::fmod(0.6180339887 * (k + 1) * (a + 1.37), 1.0) * (g.res[a] + 2) - 1) * g.h;
+            const Vec<D> v = sample_velocity(u, x);
+            for (int a = 0; a < D; ++a) worst = std::max(worst, std::abs(v[a] - sample_face(u, a, x)));
+        }
+        MESSAGE("D=" << D << " res " << g.res.transpose() << ": largest difference " << worst << " (|u| up to " << scale << ")");
+        CHECK(worst <= 1e-14 * scale);  // 1/h multiplied instead of h divided moves the last bits
+    }
+}
+
+// The supersampled volumes written the plain way: every sample of every cell near the interface.
+template <int D> Overlap overlap_plain(const CellField<D>& phi, const CellField<D>& target) {
+    const GridShape<D>& g = phi.shape;
+    const Real near = g.h * std::sqrt(Real(D));
+    constexpr int n_sub = 4, n_samples = D == 2 ? 16 : 64;
+    const Real cell = g.cell_volume();
+    Overlap o;
+    for (Index i = 0; i < g.n_cells(); ++i) {
+        if (std::abs(phi[i]) >= near && std::abs(target[i]) >= near) {
+            const bool ia = phi[i] < 0, ib = target[i] < 0;
+            o.a += ia * cell; o.b += ib * cell; o.both += (ia && ib) * cell;
+            continue;
+        }
+        const Vec<D> lo = g.cell_center(g.coord(i)).array() - 0.5 * g.h;
+        int na = 0, nb = 0, nab = 0;
+        for (int k = 0; k < n_samples; ++k) {
+            Vec<D> x = lo;
+            int rest = k;
+            for (int a = 0; a < D; ++a) { x[a] += (rest % n_sub + 0.5) * g.h / n_sub; rest /= n_sub; }
+            const bool ia = sample(phi, x) < 0, ib = sample(target, x) < 0;
+            na += ia; nb += ib; nab += ia && ib;
+        }
+        o.a += cell * na / n_samples; o.b += cell * nb / n_samples; o.both += cell * nab / n_samples;
+    }
+    return o;
+}
+
+TEST_CASE_TEMPLATE("the volume and IoU count the samples a plain supersampling counts, non-finite values too", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
+    constexpr int D = DimT::value;
+    for (const GridShape<D>& g : oracle_grids<D>()) {
+        CellField<D> phi = column_and_drop(g, false), target = column_and_drop(g);
+        for (Real& v : target.data) v -= 0.7 * g.h;  // a shifted target, cut differently
+        // Values the sign shortcut must not take at face value: -inf and NaN (0 * inf at a
+        // clamped side), subnormals (a weight times one can round to -0).
+        const Real odd[] = {-std::numeric_limits<Real>::infinity(), std::numeric_limits<Real>::infinity(),
+                            std::numeric_limits<Real>::quiet_NaN(), -1e-310, 1e-310, -0.0};
+        for (Index i = 0; i < g.n_cells(); i += 7) phi[i] = i % 2 ? odd[size_t(i / 7) % 6] : phi[i];
+        const Overlap got = overlap<D>(phi, &target), want = overlap_plain<D>(phi, target);
+        // Summed in another order (the threads' shares), so equal to round-off, not bit for bit.
+        const Real tol = 1e-12 * g.size().prod();
+        MESSAGE("D=" << D << " res " << g.res.transpose() << ": volume " << got.a << " / " << want.a << ", IoU " << got.iou() << " / " << want.iou());
+        CHECK(std::abs(got.a - want.a) <= tol);
+        CHECK(std::abs(got.b - want.b) <= tol);
+        CHECK(std::abs(got.both - want.both) <= tol);
+    }    // The case that needs the finiteness test: -inf everywhere but for one cell just inside the
+    // surface at a corner. Its neighbourhood is all negative, but the samples next to the
+    // clamped sides weigh -inf by 0, which is NaN, and count as outside.
+    const GridShape<D> g = test::unit_grid<D>(8);
+    CellField<D> phi(g, -std::numeric_limits<Real>::infinity()), none(g, 1);
+    phi[0] = -0.5 * g.h;
+    const Real got = overlap<D>(phi, &none).a, want = overlap_plain<D>(phi, none).a;
+    MESSAGE("D=" << D << " all -inf but a corner: volume " << got << " / " << want);
+    CHECK(got == want);
 }
 
 TEST_CASE_TEMPLATE("redistancing gives the same bits on 1, 2 and 3 threads", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
