@@ -44,25 +44,31 @@ template <int D> struct FillRows {
     bool empty() const { return face.empty(); }
 };
 
-// The box of the cells where phi < band (lo > hi along some axis if there are none).
-template <int D> std::pair<IVec<D>, IVec<D>> cells_below(const CellField<D>& phi, Real band) {
-    const GridShape<D>& g = phi.shape;
-    const int n_k = g.res[D - 1];
-    std::vector<IVec<D>> slab_lo(size_t(n_k), g.res), slab_hi(size_t(n_k), IVec<D>::Constant(-1));
-    for_each_cell(g, [&](const IVec<D>& c, Index i) {
-        if (!(phi[i] < band)) return;
-        IVec<D>& lo = slab_lo[size_t(c[D - 1])];
-        IVec<D>& hi = slab_hi[size_t(c[D - 1])];
-        lo = lo.cwiseMin(c);
-        hi = hi.cwiseMax(c);
-    });
-    IVec<D> lo = g.res, hi = IVec<D>::Constant(-1);
+// The box of the points c of [lo, hi] (inclusive) for which take(c) holds, over them in parallel
+// (one slab of the slowest axis a thread, each with its own box, merged after); lo > hi along
+// some axis if there are none. take may also write to c's own entries.
+template <int D, class Take> std::pair<IVec<D>, IVec<D>> box_where(const IVec<D>& lo, const IVec<D>& hi, Take&& take) {
+    const int n_k = std::max(hi[D - 1] - lo[D - 1] + 1, 0);
+    const IVec<D> none_lo = hi + IVec<D>::Ones(), none_hi = lo - IVec<D>::Ones();
+    std::vector<IVec<D>> slab_lo(size_t(n_k), none_lo), slab_hi(size_t(n_k), none_hi);
+    if ((hi.array() >= lo.array()).all())
+        for_each_point<D>(IVec<D>(hi - lo + IVec<D>::Ones()), [&](const IVec<D>& q, Index) {
+            const IVec<D> c = q + lo;
+            if (!take(c)) return;
+            IVec<D>& bl = slab_lo[size_t(q[D - 1])];
+            IVec<D>& bh = slab_hi[size_t(q[D - 1])];
+            bl = bl.cwiseMin(c);
+            bh = bh.cwiseMax(c);
+        });
+    IVec<D> out_lo = none_lo, out_hi = none_hi;
     for (int k = 0; k < n_k; ++k) {
-        lo = lo.cwiseMin(slab_lo[size_t(k)]);
-        hi = hi.cwiseMax(slab_hi[size_t(k)]);
+        out_lo = out_lo.cwiseMin(slab_lo[size_t(k)]);
+        out_hi = out_hi.cwiseMax(slab_hi[size_t(k)]);
     }
-    return {lo, hi};
+    return {out_lo, out_hi};
 }
+
+template <int D> bool box_empty(const std::pair<IVec<D>, IVec<D>>& box) { return (box.second.array() < box.first.array()).any(); }
 
 template <int D>
 FillRows<D> fill_rows(const CellField<D>& phi, int a, const std::vector<char>& given, Real band,
@@ -71,31 +77,20 @@ FillRows<D> fill_rows(const CellField<D>& phi, int a, const std::vector<char>& g
     const IVec<D> fr = g.face_res(a);
     std::vector<char> to_fill(given.size());
     FillRows<D> rows;
+    if (box_empty(near)) return rows;
     // A face's phi is the mean of its cells', so a face to fill has a cell with phi < band: only
-    // the faces of the box of those cells are looked at.
-    IVec<D> scan_lo = near.first, scan_hi = near.second;
+    // the faces of the box of those cells are looked at. The flags, and the box that holds them.
+    IVec<D> scan_hi = near.second;
     scan_hi[a] += 1;
-    if ((scan_hi.array() < scan_lo.array()).any()) return rows;
-    // The flags and, per slab of the slowest axis, the box that holds them (in parallel).
-    const int n_k = fr[D - 1];
-    std::vector<IVec<D>> slab_lo(size_t(n_k), fr), slab_hi(size_t(n_k), IVec<D>::Constant(-1));
-    for_each_point<D>(IVec<D>(scan_hi - scan_lo + IVec<D>::Ones()), [&](const IVec<D>& cs, Index) {
-        const IVec<D> c = cs + scan_lo;
+    const auto fill_box = box_where<D>(near.first, scan_hi, [&](const IVec<D>& c) {
         const Index i = GridShape<D>::flat(fr, c);
-        if (given[size_t(i)] || !(phi_at_face(phi, a, c) < band)) return;
+        if (given[size_t(i)] || !(phi_at_face(phi, a, c) < band)) return false;
         to_fill[size_t(i)] = 1;
-        IVec<D>& lo = slab_lo[size_t(c[D - 1])];
-        IVec<D>& hi = slab_hi[size_t(c[D - 1])];
-        lo = lo.cwiseMin(c);
-        hi = hi.cwiseMax(c);
+        return true;
     });
-    IVec<D> hi = IVec<D>::Constant(-1);
-    rows.lo = fr;
-    for (int k = 0; k < n_k; ++k) {
-        rows.lo = rows.lo.cwiseMin(slab_lo[size_t(k)]);
-        hi = hi.cwiseMax(slab_hi[size_t(k)]);
-    }
-    if ((hi.array() < rows.lo.array()).any()) return rows;  // nothing to fill along this axis
+    if (box_empty(fill_box)) return rows;  // nothing to fill along this axis
+    rows.lo = fill_box.first;
+    const IVec<D> hi = fill_box.second;
     rows.box = hi - rows.lo + IVec<D>::Ones();
     // The rows of the box are independent: count each row's faces, place the rows by a prefix
     // sum, then fill them, both in parallel.
@@ -160,7 +155,8 @@ void extrapolate_faces(FaceField<D>& u, const CellField<D>& phi, std::array<std:
     // each row forwards or backwards. The same result as sweeping everything; the faces to fill
     // are a thin shell, where the box around them was a sixth of the domain or more.
     std::array<FillRows<D>, D> rows;
-    const auto near = cells_below(phi, band);
+    // The box of the cells with phi < band.
+    const auto near = box_where<D>(IVec<D>::Zero(), IVec<D>(g.res - IVec<D>::Ones()), [&](const IVec<D>& c) { return phi(c) < band; });
     for (int a = 0; a < D; ++a) rows[size_t(a)] = fill_rows(phi, a, valid[a], band, near);
     // The axes are independent (each reads and writes its own faces), so they run in parallel;
     // the sweeps within one stay serial and in order, and the result is the same on any count.
