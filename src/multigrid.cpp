@@ -13,18 +13,66 @@ namespace aq {
 
 namespace {
 
+// The V-cycle runs inside one parallel region (apply). Each kernel below shares its loop among
+// the threads of that region (an orphaned `omp for`, one barrier at its end) instead of opening a
+// region of its own: a fork and a join cost microseconds, and a V-cycle at 256^2 opened about 140
+// regions (docs/performance.md). A level of at most MultigridOptions::solo_cells cells is too
+// small to share; one thread runs it and everything below it (solo: plain loops, no work-sharing)
+// while the others wait. Either way every cell gets the same operations in the same order, so the
+// result does not depend on the number of threads.
+template <class F> void team_for(Index n, bool solo, F&& f) {
+    if (solo) {
+        for (Index i = 0; i < n; ++i) f(i);
+        return;
+    }
+#pragma omp for schedule(static)
+    for (Index i = 0; i < n; ++i) f(i);
+}
+
+// f() on one thread of the team (the caller when solo), the others waiting at its end.
+template <class F> void team_single(bool solo, F&& f) {
+    if (solo) {
+        f();
+        return;
+    }
+#pragma omp single
+    f();
+}
+
+// v = 0, shared among the team in blocks.
+void team_zero(std::vector<float>& v, bool solo) {
+    constexpr Index block = 1 << 14;
+    const Index n = Index(v.size()), blocks = (n + block - 1) / block;
+    team_for(blocks, solo, [&](Index k) { std::fill(v.begin() + k * block, v.begin() + std::min(n, (k + 1) * block), 0.f); });
+}
+
 // Calls f(row, c) for every row of a box (the cells along axis 0 that share the other
-// coordinates), in parallel; c holds the row's coordinates with c[0] = 0.
-template <int D, class F> void for_each_row(const IVec<D>& res, F&& f) {
+// coordinates), shared among the team; c holds the row's coordinates with c[0] = 0.
+template <int D, class F> void for_each_row(const IVec<D>& res, bool solo, F&& f) {
     Index rows = 1;
     for (int a = 1; a < D; ++a) rows *= res[a];
-#pragma omp parallel for schedule(static)
-    for (Index row = 0; row < rows; ++row) {
+    team_for(rows, solo, [&](Index row) {
         IVec<D> c = IVec<D>::Zero();
         Index rest = row;
         for (int a = 1; a < D; ++a) { c[a] = int(rest % res[a]); rest /= res[a]; }
         f(row, c);
-    }
+    });
+}
+
+// grid.h's for_each_point (slabs along the slowest axis, an odometer within), shared among the team.
+template <int D, class F> void for_each_point_team(const IVec<D>& r, bool solo, F&& f) {
+    const Index n_slab = GridShape<D>::count(r) / r[D - 1];
+    team_for(r[D - 1], solo, [&](Index k) {
+        IVec<D> c = IVec<D>::Zero();
+        c[D - 1] = int(k);
+        for (Index j = 0; j < n_slab; ++j) {
+            f(c, k * n_slab + j);
+            for (int a = 0; a < D - 1; ++a) {
+                if (++c[a] < r[a]) break;
+                c[a] = 0;
+            }
+        }
+    });
 }
 
 }  // namespace
@@ -39,6 +87,7 @@ template <int D> void MultigridPreconditioner<D>::build_levels(const IVec<D>& re
         Level L;
         L.res = res;
         L.n = GridShape<D>::count(res);
+        L.solo = L.n <= opt_.solo_cells;
         Index s = 1;
         for (int a = 0; a < D; ++a) { L.stride[size_t(a)] = s; s *= res[a]; }
         const size_t n = size_t(L.n);
@@ -241,7 +290,7 @@ template <int D> void MultigridPreconditioner<D>::smooth(const Level& L, int col
     const int nx = L.res[0];
     float* x = L.x.data();
     float* t = L.r.data();  // scratch: the residual is computed afresh after smoothing
-    for_each_row<D>(L.res, [&](Index row, const IVec<D>& c) {
+    for_each_row<D>(L.res, L.solo, [&](Index row, const IVec<D>& c) {
         const auto [lo, hi] = L.span[size_t(row)];
         if (lo >= hi) return;
         int parity = color;
@@ -257,7 +306,7 @@ template <int D> void MultigridPreconditioner<D>::smooth(const Level& L, int col
 
 template <int D> void MultigridPreconditioner<D>::residual(const Level& L) const {
     const int nx = L.res[0];
-    for_each_row<D>(L.res, [&](Index row, const IVec<D>& c) {
+    for_each_row<D>(L.res, L.solo, [&](Index row, const IVec<D>& c) {
         const auto [lo, hi] = L.span[size_t(row)];
         if (lo >= hi) return;
         const Index base = row * nx;
@@ -273,6 +322,10 @@ template <int D> void MultigridPreconditioner<D>::residual(const Level& L) const
 // Gauss-Seidel over the boundary cells in list order (forward, pre-smoothing) or reverse
 // (post-smoothing: the adjoint, which keeps the V-cycle symmetric). Serial: the order matters.
 template <int D> void MultigridPreconditioner<D>::smooth_boundary(const Level& L, bool forward) const {
+    team_single(L.solo, [&] { smooth_boundary_serial(L, forward); });
+}
+
+template <int D> void MultigridPreconditioner<D>::smooth_boundary_serial(const Level& L, bool forward) const {
     const Index nb = Index(L.boundary.size());
     for (int sweep = 0; sweep < opt_.boundary_sweeps; ++sweep)
         for (Index k = 0; k < nb; ++k) {
@@ -321,13 +374,13 @@ template <int D> void MultigridPreconditioner<D>::interpolation_weights(Level& L
 // (K mod 3), each in parallel; every coarse cell then sums its terms in the same order whatever
 // the thread count.
 template <int D> void MultigridPreconditioner<D>::restrict_to(const Level& f, const Level& c) const {
-    std::fill(c.b.begin(), c.b.end(), 0.f);
+    team_zero(c.b, f.solo);
     constexpr int top = D - 1;
     const int slabs = c.res[top];
     const Index fine_slab = f.stride[size_t(top)];  // fine cells in one fine slab
     for (int round = 0; round < 3; ++round) {
-#pragma omp parallel for schedule(static)
-        for (int K = round; K < slabs; K += 3) {
+        team_for((slabs - round + 2) / 3, f.solo, [&](Index m) {
+            const int K = round + 3 * int(m);
             for (int qz = 2 * K; qz < std::min(2 * K + 2, f.res[top]); ++qz) {
                 IVec<D> q = IVec<D>::Zero();
                 q[top] = qz;
@@ -363,18 +416,18 @@ template <int D> void MultigridPreconditioner<D>::restrict_to(const Level& f, co
                     }
                 }
             }
-        }
+        });
     }
     // Inactive coarse cells carry no unknown (prolong_add reads x = 0 there): their b stays 0.
-#pragma omp parallel for schedule(static)
-    for (Index I = 0; I < c.n; ++I)
+    team_for(c.n, f.solo, [&](Index I) {
         if (!c.active[size_t(I)]) c.b[size_t(I)] = 0;
+    });
 }
 
 // x_f += P x_c: each fine cell interpolates the 2^D coarse cells around it (zero where inactive),
 // 1 - w_far and w_far along each axis.
 template <int D> void MultigridPreconditioner<D>::prolong_add(const Level& c, const Level& f) const {
-    for_each_point<D>(f.res, [&](const IVec<D>& q, Index i) {
+    for_each_point_team<D>(f.res, f.solo, [&](const IVec<D>& q, Index i) {
         if (!f.active[size_t(i)]) return;
         IVec<D> own, nb;
         float wf[D];
@@ -400,6 +453,10 @@ template <int D> void MultigridPreconditioner<D>::prolong_add(const Level& c, co
 }
 
 template <int D> void MultigridPreconditioner<D>::solve_coarsest(const Level& L) const {
+    team_single(L.solo, [&] { solve_coarsest_serial(L); });
+}
+
+template <int D> void MultigridPreconditioner<D>::solve_coarsest_serial(const Level& L) const {
     for (size_t k = 0; k < coarse_cells_.size(); ++k) coarse_rhs_[Eigen::Index(k)] = L.b[size_t(coarse_cells_[k])];
     const Eigen::VectorXd y = coarse_llt_.solve(coarse_rhs_);
     std::fill(L.x.begin(), L.x.end(), 0.f);
@@ -409,13 +466,15 @@ template <int D> void MultigridPreconditioner<D>::solve_coarsest(const Level& L)
 template <int D> void MultigridPreconditioner<D>::vcycle(size_t l) const {
     const Level& L = levels_[l];
     if (l + 1 == levels_.size()) { solve_coarsest(L); return; }
-    std::fill(L.x.begin(), L.x.end(), 0.f);
+    team_zero(L.x, L.solo);
     const int sweeps = l == 0 ? opt_.pre_sweeps : opt_.coarse_sweeps;
     for (int s = 0; s < sweeps; ++s) { smooth(L, 0); smooth(L, 1); }
     smooth_boundary(L, true);
     residual(L);
     restrict_to(L, levels_[l + 1]);
-    vcycle(l + 1);
+    // The first level too small to share goes to one thread, with all the levels below it.
+    if (!L.solo && levels_[l + 1].solo) team_single(false, [&] { vcycle(l + 1); });
+    else vcycle(l + 1);
     prolong_add(levels_[l + 1], L);
     smooth_boundary(L, false);
     for (int s = 0; s < sweeps; ++s) { smooth(L, 1); smooth(L, 0); }
@@ -423,13 +482,15 @@ template <int D> void MultigridPreconditioner<D>::vcycle(size_t l) const {
 
 template <int D> void MultigridPreconditioner<D>::apply(const std::vector<Real>& r, std::vector<Real>& z) const {
     const Level& L = levels_[0];
-    const size_t n = size_t(L.n);
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < Index(n); ++i) L.b[size_t(i)] = L.active[size_t(i)] ? float(r[size_t(i)]) : 0.f;
-    vcycle(0);
-    z.resize(n);
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < Index(n); ++i) z[size_t(i)] = L.x[size_t(i)];
+    const Index n = L.n;
+    z.resize(size_t(n));
+    // One parallel region for the whole V-cycle: the kernels share their loops within it.
+#pragma omp parallel if (!L.solo)
+    {
+        team_for(n, L.solo, [&](Index i) { L.b[size_t(i)] = L.active[size_t(i)] ? float(r[size_t(i)]) : 0.f; });
+        vcycle(0);
+        team_for(n, L.solo, [&](Index i) { z[size_t(i)] = L.x[size_t(i)]; });
+    }
 }
 
 template class MultigridPreconditioner<2>;

@@ -40,6 +40,7 @@ struct MultigridOptions {
     int boundary_sweeps = 2;   // extra sweeps on the cells next to a Dirichlet face or coefficient jump
     int coarsest_cells = 256;  // a level with at most this many cells is solved exactly
     bool operator_weights = true;  // interpolation weights from the couplings (false: plain bilinear)
+    Index solo_cells = 4096;       // a level with at most this many cells runs on one thread (multigrid.cpp)
 };
 
 template <int D> class MultigridPreconditioner final : public Preconditioner<D> {
@@ -54,6 +55,7 @@ private:
     struct Level {
         IVec<D> res;
         Index n = 0;
+        bool solo = false;                     // run by one thread (at most solo_cells cells)
         std::array<Index, D> stride{};
         std::vector<float> diag, inv_diag;
         std::array<std::vector<float>, D> up;  // coupling of cell c with c + e_a, stored at c (0 at the top side)
@@ -74,10 +76,12 @@ private:
     void factor_coarsest();
     void smooth(const Level& L, int color) const;
     void smooth_boundary(const Level& L, bool forward) const;
+    void smooth_boundary_serial(const Level& L, bool forward) const;
     void residual(const Level& L) const;
     void restrict_to(const Level& f, const Level& c) const;
     void prolong_add(const Level& c, const Level& f) const;
     void solve_coarsest(const Level& L) const;
+    void solve_coarsest_serial(const Level& L) const;
     void vcycle(size_t l) const;
 
     MultigridOptions opt_;
