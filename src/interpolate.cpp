@@ -262,7 +262,10 @@ template <int D> Real sample_face_cubic(const FaceField<D>& u, int axis, const V
 // by h). Along an axis b a component a != b samples at the cell-centred coordinate and a = b at
 // the face coordinate (half a cell on), so each axis is located twice, not D times: 2D clamps
 // and floors instead of D^2, with the bits of the D multilinear samples it replaced.
-template <int D> Vec<D> sample_velocity(const FaceField<D>& u, const Vec<D>& x) {
+namespace {
+
+// sample_velocity's body, inlined into both entry points so that they give the same bits.
+template <int D> inline Vec<D> velocity_at(const FaceField<D>& u, const Vec<D>& x) {
     const GridShape<D>& g = u.shape;
     const Real inv_h = 1 / g.h;
     int ic[D], jf[D];
@@ -288,6 +291,14 @@ template <int D> Vec<D> sample_velocity(const FaceField<D>& u, const Vec<D>& x) 
     return v;
 }
 
+}  // namespace
+
+template <int D> Vec<D> sample_velocity(const FaceField<D>& u, const Vec<D>& x) { return velocity_at(u, x); }
+
+template <int D> void sample_velocities(const FaceField<D>& u, const Vec<D>* x, Vec<D>* v, Index n) {
+    for (Index k = 0; k < n; ++k) v[k] = velocity_at(u, x[k]);
+}
+
 #define AQ_INSTANTIATE(D)                                                                   \
     template Real sample_linear<D>(const std::vector<Real>&, const IVec<D>&, const Vec<D>&); \
     template Real sample_cubic<D>(const std::vector<Real>&, const IVec<D>&, const Vec<D>&);  \
@@ -299,7 +310,8 @@ template <int D> Vec<D> sample_velocity(const FaceField<D>& u, const Vec<D>& x) 
     template Real sample_cubic<D>(const CellField<D>&, const Vec<D>&);                       \
     template Real sample_face<D>(const FaceField<D>&, int, const Vec<D>&);                   \
     template Real sample_face_cubic<D>(const FaceField<D>&, int, const Vec<D>&);             \
-    template Vec<D> sample_velocity<D>(const FaceField<D>&, const Vec<D>&);
+    template Vec<D> sample_velocity<D>(const FaceField<D>&, const Vec<D>&);                \
+    template void sample_velocities<D>(const FaceField<D>&, const Vec<D>*, Vec<D>*, Index);
 AQ_INSTANTIATE(2)
 AQ_INSTANTIATE(3)
 #undef AQ_INSTANTIATE

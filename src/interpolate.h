@@ -31,5 +31,8 @@ template <int D> Real sample_hermite_smooth(const CellField<D>& f, const Vec<D>&
 template <int D> Real sample_face(const FaceField<D>& u, int axis, const Vec<D>& x);
 template <int D> Real sample_face_cubic(const FaceField<D>& u, int axis, const Vec<D>& x);
 template <int D> Vec<D> sample_velocity(const FaceField<D>& u, const Vec<D>& x);
+// v[k] = sample_velocity(u, x[k]) for k < n, the same bits: a block of independent samples, whose
+// memory reads the processor overlaps (the particles' stages, docs/performance.md).
+template <int D> void sample_velocities(const FaceField<D>& u, const Vec<D>* x, Vec<D>* v, Index n);
 
 }  // namespace aq

@@ -79,13 +79,22 @@ template <int D> void ParticleLevelSet<D>::advect(const FaceField<D>& u, Real dt
         for (int a = 0; a < D; ++a) x[a] = std::isfinite(x[a]) ? std::clamp(x[a], lo[a], hi[a]) : g.origin[a];
         return x;
     };
+    // Shu-Osher TVD RK3 (Enright et al. advect particles at third order). A particle's three
+    // stages depend on each other, so the particles go in blocks, stage by stage: the samples of a
+    // block are independent and the processor overlaps their memory reads (docs/performance.md).
+    constexpr Index block = 16;
+    const Index n = Index(x_.size()), blocks = (n + block - 1) / block;
 #pragma omp parallel for schedule(static)
-    for (Index p = 0; p < Index(x_.size()); ++p) {
-        // Shu-Osher TVD RK3 (Enright et al. advect particles at third order).
-        const Vec<D> x0 = x_[size_t(p)];
-        const Vec<D> x1 = clamp(Vec<D>(x0 + dt * sample_velocity(u, x0)));
-        const Vec<D> x2 = clamp(Vec<D>(0.75 * x0 + 0.25 * (x1 + dt * sample_velocity(u, x1))));
-        x_[size_t(p)] = clamp(Vec<D>(x0 / 3 + 2.0 / 3 * (x2 + dt * sample_velocity(u, x2))));
+    for (Index b = 0; b < blocks; ++b) {
+        const Index p0 = b * block, m = std::min(block, n - p0);
+        Vec<D>* x = x_.data() + p0;
+        Vec<D> x1[block], x2[block], v[block];
+        sample_velocities(u, x, v, m);
+        for (Index k = 0; k < m; ++k) x1[k] = clamp(Vec<D>(x[k] + dt * v[k]));
+        sample_velocities(u, x1, v, m);
+        for (Index k = 0; k < m; ++k) x2[k] = clamp(Vec<D>(0.75 * x[k] + 0.25 * (x1[k] + dt * v[k])));
+        sample_velocities(u, x2, v, m);
+        for (Index k = 0; k < m; ++k) x[k] = clamp(Vec<D>(x[k] / 3 + 2.0 / 3 * (x2[k] + dt * v[k])));
     }
 }
 
