@@ -46,15 +46,47 @@ template <int D> Vec<D> velocity_at_face(const FaceField<D>& u, int a, const IVe
     return v;
 }
 
+// Calls f(c, i, m) for runs of up to k_run consecutive points along axis 0 of a box of
+// resolution r (c: the first point's coordinates, i its flat index), the rows in parallel. The
+// back-traces of a run are independent, so each stage is done for the whole run before the next
+// (midpoints, their velocities, the samples): the processor overlaps the samples' memory reads,
+// as it cannot within one back-trace's chain (docs/performance.md).
+constexpr int k_run = 32;
+template <int D, class F> void for_each_run(const IVec<D>& r, F&& f) {
+    const Index rows = GridShape<D>::count(r) / r[0];
+#pragma omp parallel for schedule(static)
+    for (Index row = 0; row < rows; ++row) {
+        IVec<D> c = IVec<D>::Zero();
+        Index rest = row;
+        for (int a = 1; a < D; ++a) { c[a] = int(rest % r[a]); rest /= r[a]; }
+        for (int x = 0; x < r[0]; x += k_run) {
+            c[0] = x;
+            f(c, row * r[0] + x, std::min(k_run, r[0] - x));
+        }
+    }
+}
+
 }  // namespace
 
 template <int D> void advect_scalar(const CellField<D>& q, const FaceField<D>& u, Real dt, bool cubic, CellField<D>& q_new) {
     const GridShape<D>& g = q.shape;
     q_new.shape = g;
     q_new.data.resize(q.data.size());
-    for_each_cell(g, [&](const IVec<D>& c, Index i) {
-        const Vec<D> x0 = trace_back_from(u, g.cell_center(c), velocity_at_cell(u, c), dt);
-        q_new[i] = cubic ? sample_cubic(q, x0) : sample(q, x0);
+    // trace_back_from's midpoint rule, a run at a time (for_each_run).
+    for_each_run<D>(g.res, [&](IVec<D> c, Index i0, int m) {
+        Vec<D> x[k_run], mid[k_run], v[k_run];
+        std::fill_n(mid, k_run, Vec<D>::Zero());  // all set below; GCC cannot tell through the call
+        const int x_first = c[0];
+        for (int k = 0; k < m; ++k) {
+            c[0] = x_first + k;
+            x[k] = g.cell_center(c);
+            mid[k] = x[k] - 0.5 * dt * velocity_at_cell(u, c);
+        }
+        sample_velocities(u, mid, v, m);
+        for (int k = 0; k < m; ++k) {
+            const Vec<D> x0 = x[k] - dt * v[k];
+            q_new[i0 + k] = cubic ? sample_cubic(q, x0) : sample(q, x0);
+        }
     });
 }
 
@@ -86,15 +118,30 @@ void advect_velocity(const FaceField<D>& u, Real dt, bool cubic, FaceField<D>& u
     u_new.shape = g;  // storage kept from an earlier call is reused (the faces not advected are 0)
     for (int a = 0; a < D; ++a) assign_large(u_new.u[a], size_t(g.n_faces(a)), Real(0));
     for (int a = 0; a < D; ++a) {
-        for_each_face(g, a, [&](const IVec<D>& c, Index i) {
-            if (near_phi) {
-                IVec<D> lo = c;
-                lo[a] -= 1;
-                const bool near = (c[a] < g.res[a] && (*near_phi)(c) < band) || (lo[a] >= 0 && (*near_phi)(lo) < band);
-                if (!near) return;  // stays 0
+        // trace_back_from's midpoint rule, a run at a time (for_each_run).
+        for_each_run<D>(g.face_res(a), [&](IVec<D> c, Index i0, int m) {
+            Vec<D> x[k_run], mid[k_run], v[k_run];
+            std::fill_n(mid, k_run, Vec<D>::Zero());  // the first n are set below; GCC cannot tell
+            Index face[k_run];
+            int n = 0;
+            const int x_first = c[0];
+            for (int k = 0; k < m; ++k) {
+                c[0] = x_first + k;
+                if (near_phi) {
+                    IVec<D> lo = c;
+                    lo[a] -= 1;
+                    const bool near = (c[a] < g.res[a] && (*near_phi)(c) < band) || (lo[a] >= 0 && (*near_phi)(lo) < band);
+                    if (!near) continue;  // stays 0
+                }
+                x[n] = g.face_center(a, c);
+                mid[n] = x[n] - 0.5 * dt * velocity_at_face(u, a, c);
+                face[n++] = i0 + k;
             }
-            const Vec<D> x0 = trace_back_from(u, g.face_center(a, c), velocity_at_face(u, a, c), dt);
-            u_new.u[a][size_t(i)] = cubic ? sample_face_cubic(u, a, x0) : sample_face(u, a, x0);
+            sample_velocities(u, mid, v, n);
+            for (int k = 0; k < n; ++k) {
+                const Vec<D> x0 = x[k] - dt * v[k];
+                u_new.u[a][size_t(face[k])] = cubic ? sample_face_cubic(u, a, x0) : sample_face(u, a, x0);
+            }
         });
     }
 }
