@@ -46,6 +46,14 @@ void team_zero(std::vector<float>& v, bool solo) {
     team_for(blocks, solo, [&](Index k) { std::fill(v.begin() + k * block, v.begin() + std::min(n, (k + 1) * block), 0.f); });
 }
 
+// A row of scratch for the calling thread, at least n long: the smoother's neighbour sums, which
+// stay in the cache instead of going through an array of the whole level (docs/performance.md).
+float* row_scratch(int n) {
+    thread_local std::vector<float> row;
+    if (row.size() < size_t(n)) row.resize(size_t(n));
+    return row.data();
+}
+
 // Calls f(row, c) for every row of a box (the cells along axis 0 that share the other
 // coordinates), shared among the team; c holds the row's coordinates with c[0] = 0.
 template <int D, class F> void for_each_row(const IVec<D>& res, bool solo, F&& f) {
@@ -284,23 +292,23 @@ template <int D> void MultigridPreconditioner<D>::find_spans(Level& L) const {
 
 // One Gauss-Seidel half-sweep over the cells of one colour ((sum of coordinates) % 2 == color).
 // Cells of one colour only read the other, so the rows run in parallel with the same result.
-// Each row computes the update of all its cells (vectorized) into r, then keeps its colour's; the
+// Each row computes the update of all its cells (vectorized) into a row of scratch, then keeps its colour's; the
 // discarded half reads cells that other rows are writing, and none of it is used.
 template <int D> void MultigridPreconditioner<D>::smooth(const Level& L, int color) const {
     const int nx = L.res[0];
     float* x = L.x.data();
-    float* t = L.r.data();  // scratch: the residual is computed afresh after smoothing
     for_each_row<D>(L.res, L.solo, [&](Index row, const IVec<D>& c) {
         const auto [lo, hi] = L.span[size_t(row)];
         if (lo >= hi) return;
         int parity = color;
         for (int a = 1; a < D; ++a) parity += c[a];
         const Index base = row * nx;
+        float* t = row_scratch(nx);
         neighbour_sum_row<float, D>(L.up, L.stride, L.res, c, base, lo, hi, x, t);
         const float* inv = L.inv_diag.data() + base;
         const float* b = L.b.data() + base;
         for (int i = lo + ((lo + parity) & 1); i < hi; i += 2)
-            x[base + i] = (b[i] - t[base + i]) * inv[i];  // 0 where inactive
+            x[base + i] = (b[i] - t[i]) * inv[i];  // 0 where inactive
     });
 }
 
@@ -310,8 +318,8 @@ template <int D> void MultigridPreconditioner<D>::residual(const Level& L) const
         const auto [lo, hi] = L.span[size_t(row)];
         if (lo >= hi) return;
         const Index base = row * nx;
-        neighbour_sum_row<float, D>(L.up, L.stride, L.res, c, base, lo, hi, L.x.data(), L.r.data());
         float* r = L.r.data() + base;
+        neighbour_sum_row<float, D>(L.up, L.stride, L.res, c, base, lo, hi, L.x.data(), r);
         const float* b = L.b.data() + base;
         const float* d = L.diag.data() + base;
         const float* x = L.x.data() + base;

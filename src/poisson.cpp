@@ -299,7 +299,7 @@ template <int D> void PoissonSystem<D>::apply(const std::vector<Real>& x, std::v
         std::fill(yr, yr + lo, Real(0));
         std::fill(yr + std::max(lo, hi), yr + nx, Real(0));
         if (lo >= hi) continue;
-        neighbour_sum_row<Real, D>(up_, stride, g.res, c, base, lo, hi, x.data(), y.data());
+        neighbour_sum_row<Real, D>(up_, stride, g.res, c, base, lo, hi, x.data(), yr);
         const Real* d = diag_.data() + base;
         const Real* xr = x.data() + base;
         for (int i = lo; i < hi; ++i) yr[i] += d[i] * xr[i];

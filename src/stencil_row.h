@@ -9,19 +9,20 @@
 
 namespace aq {
 
-// out[i] = sum over the neighbours j of cell i of A_ij x_j, for the cells [lo, hi) of the row
+// out_row[i] = sum over the neighbours j of cell i of A_ij x_j, for the cells [lo, hi) of the row
 // that starts at flat index base (c: the row's coordinates, c[0] = 0). `up[a][i]` is A_{i,i+e_a},
 // zero at the domain's top side and wherever either cell is not an unknown, so no cell needs a
 // test and the loops vectorize; the neighbours along the other axes exist unless the row lies on
-// a side. out is indexed like x (base + i).
+// a side. out_row holds the row alone (out_row[i] for cell base + i): the smoother keeps it in a
+// buffer of one row, which stays in the cache, rather than in an array of the whole grid.
 template <class T, int D>
 inline void neighbour_sum_row(const std::array<std::vector<T>, D>& up, const std::array<Index, D>& stride,
                               const IVec<D>& res, const IVec<D>& c, Index base, int lo, int hi, const T* __restrict x,
-                              T* __restrict out) {
+                              T* __restrict out_row) {
     const int nx = res[0];
     const T* u0 = up[0].data() + base;
     const T* xr = x + base;
-    T* o = out + base;
+    T* o = out_row;
     const int i0 = std::max(lo, 1), i1 = std::min(hi, nx - 1);
     if (lo == 0) o[0] = nx > 1 ? u0[0] * xr[1] : T(0);
     for (int i = i0; i < i1; ++i) o[i] = u0[i - 1] * xr[i - 1] + u0[i] * xr[i + 1];
