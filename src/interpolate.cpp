@@ -1,6 +1,8 @@
 // Linear, clamped-cubic and smooth Hermite sampling (see interpolate.h).
 #include "interpolate.h"
 
+#include "velocity_avx2.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -296,7 +298,12 @@ template <int D> inline Vec<D> velocity_at(const FaceField<D>& u, const Vec<D>& 
 template <int D> Vec<D> sample_velocity(const FaceField<D>& u, const Vec<D>& x) { return velocity_at(u, x); }
 
 template <int D> void sample_velocities(const FaceField<D>& u, const Vec<D>* x, Vec<D>* v, Index n) {
-    for (Index k = 0; k < n; ++k) v[k] = velocity_at(u, x[k]);
+    Index k = 0;
+    if (velocities_avx2_usable(u)) {  // four at a time where the processor can (the same bits)
+        k = n - n % 4;
+        velocities_avx2(u, x, v, k);
+    }
+    for (; k < n; ++k) v[k] = velocity_at(u, x[k]);
 }
 
 #define AQ_INSTANTIATE(D)                                                                   \

@@ -152,6 +152,33 @@ TEST_CASE_TEMPLATE("sample_velocity is sample_face along each axis, up to round-
     }
 }
 
+// sample_velocities takes four points at a time with AVX2 where the processor has it; it must
+// give sample_velocity's bits, for points inside, outside, on the sides and non-finite.
+TEST_CASE_TEMPLATE("sample_velocities gives sample_velocity's bits, four at a time or one, non-finite points too", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
+    constexpr int D = DimT::value;
+    const Real inf = std::numeric_limits<Real>::infinity(), nan = std::numeric_limits<Real>::quiet_NaN();
+    for (const GridShape<D>& g : oracle_grids<D>()) {
+        const FaceField<D> u = test::swirl<D>(g);
+        std::vector<Vec<D>> x;
+        for (int k = 0; k < 1001; ++k) {  // not a multiple of 4: the last point takes the scalar path
+            Vec<D> p;
+            for (int a = 0; a < D; ++a) p[a] = g.origin[a] + (std::fmod(0.6180339887 * (k + 1) * (a + 1.37), 1.0) * (g.res[a] + 4) - 2) * g.h;
+            if (k % 7 == 3) p[k % D] = g.origin[k % D] + (k % 2 ? g.size()[k % D] : 0);  // exactly on a side
+            if (k % 11 == 5) p[k % D] = -0.0;
+            if (k % 13 == 6) p[k % D] = k % 3 == 0 ? nan : (k % 3 == 1 ? inf : -inf);
+            x.push_back(p);
+        }
+        std::vector<Vec<D>> v(x.size());
+        sample_velocities(u, x.data(), v.data(), Index(x.size()));
+        int differ = 0;
+        for (size_t k = 0; k < x.size(); ++k) {
+            const Vec<D> w = sample_velocity(u, x[k]);
+            for (int a = 0; a < D; ++a) differ += !(v[k][a] == w[a] && std::signbit(v[k][a]) == std::signbit(w[a]));
+        }
+        CHECK(differ == 0);
+    }
+}
+
 // The supersampled volumes written the plain way: every sample of every cell near the interface.
 template <int D> Overlap overlap_plain(const CellField<D>& phi, const CellField<D>& target) {
     const GridShape<D>& g = phi.shape;
