@@ -22,11 +22,23 @@ template <int D> Vec<D> trace_back_from(const FaceField<D>& u, const Vec<D>& x, 
     return x - dt * sample_velocity(u, Vec<D>(x - 0.5 * dt * v0));
 }
 
+// The velocity lookups below index the face arrays with plain integers: an IVec copied with one
+// coordinate changed per lookup made the processor wait on its store (docs/performance.md).
+
 // What sample_velocity gives at a cell centre, without the interpolation: the mean of the two
 // faces along each axis.
 template <int D> Vec<D> velocity_at_cell(const FaceField<D>& u, const IVec<D>& c) {
+    const IVec<D>& res = u.shape.res;
     Vec<D> v;
-    for (int a = 0; a < D; ++a) v[a] = 0.5 * (u(a, c) + u(a, c + unit<D>(a)));
+    for (int a = 0; a < D; ++a) {
+        Index i = 0, s = 1, step = 0;  // face (a, c) in the array of axis a, and its stride along a
+        for (int k = 0; k < D; ++k) {
+            if (k == a) step = s;
+            i += Index(c[k]) * s;
+            s *= res[k] + (k == a);
+        }
+        v[a] = 0.5 * (u.u[size_t(a)][size_t(i)] + u.u[size_t(a)][size_t(i + step)]);
+    }
     return v;
 }
 
@@ -34,14 +46,22 @@ template <int D> Vec<D> velocity_at_cell(const FaceField<D>& u, const IVec<D>& c
 // other axis b the mean of the four b-faces around it (two at a domain side, where the
 // interpolation clamps).
 template <int D> Vec<D> velocity_at_face(const FaceField<D>& u, int a, const IVec<D>& c) {
-    const GridShape<D>& g = u.shape;
+    const IVec<D>& res = u.shape.res;
     Vec<D> v;
     for (int b = 0; b < D; ++b) {
-        if (b == a) { v[b] = u(a, c); continue; }
-        IVec<D> lo = c, hi = c;
-        lo[a] = std::max(c[a] - 1, 0);
-        hi[a] = std::min(c[a], g.res[a] - 1);
-        v[b] = 0.25 * (u(b, lo) + u(b, IVec<D>(lo + unit<D>(b))) + u(b, hi) + u(b, IVec<D>(hi + unit<D>(b))));
+        const std::vector<Real>& ub = u.u[size_t(b)];
+        // In the array of axis b: the index of c without its coordinate along a, and the strides
+        // along a and b.
+        Index base = 0, s = 1, step_a = 0, step_b = 0;
+        for (int k = 0; k < D; ++k) {
+            if (k == a) step_a = s;
+            if (k == b) step_b = s;
+            if (k != a || b == a) base += Index(c[k]) * s;
+            s *= res[k] + (k == b);
+        }
+        if (b == a) { v[b] = ub[size_t(base)]; continue; }
+        const Index lo = base + Index(std::max(c[a] - 1, 0)) * step_a, hi = base + Index(std::min(c[a], res[a] - 1)) * step_a;
+        v[b] = 0.25 * (ub[size_t(lo)] + ub[size_t(lo + step_b)] + ub[size_t(hi)] + ub[size_t(hi + step_b)]);
     }
     return v;
 }
@@ -52,6 +72,13 @@ template <int D> Vec<D> velocity_at_face(const FaceField<D>& u, int a, const IVe
 // (midpoints, their velocities, the samples): the processor overlaps the samples' memory reads,
 // as it cannot within one back-trace's chain (docs/performance.md).
 constexpr int k_run = 32;
+
+// The flat-index step from a cell to its neighbour along axis a.
+template <int D> Index cell_stride(const IVec<D>& res, int a) {
+    Index s = 1;
+    for (int b = 0; b < a; ++b) s *= res[b];
+    return s;
+}
 template <int D, class F> void for_each_run(const IVec<D>& r, F&& f) {
     const Index rows = GridShape<D>::count(r) / r[0];
 #pragma omp parallel for schedule(static)
@@ -125,12 +152,17 @@ void advect_velocity(const FaceField<D>& u, Real dt, bool cubic, FaceField<D>& u
             Index face[k_run];
             int n = 0;
             const int x_first = c[0];
+            // The cells below and above face (a, c) by flat index: c's own (absent at the top
+            // side) and the one a stride before it (absent at the bottom). Plain integers: the
+            // IVec copy with one coordinate changed per face cost more than the test itself.
+            const Index above0 = GridShape<D>::flat(g.res, c), below = cell_stride(g.res, a);
             for (int k = 0; k < m; ++k) {
                 c[0] = x_first + k;
                 if (near_phi) {
-                    IVec<D> lo = c;
-                    lo[a] -= 1;
-                    const bool near = (c[a] < g.res[a] && (*near_phi)(c) < band) || (lo[a] >= 0 && (*near_phi)(lo) < band);
+                    const bool has_above = c[a] < g.res[a], has_below = c[a] > 0;
+                    const Index above = above0 + k;
+                    const std::vector<Real>& phi = near_phi->data;
+                    const bool near = (has_above && phi[size_t(above)] < band) || (has_below && phi[size_t(above - below)] < band);
                     if (!near) continue;  // stays 0
                 }
                 x[n] = g.face_center(a, c);
