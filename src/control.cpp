@@ -54,8 +54,7 @@ void apply_control_force(FaceField<D>& u, const CellField<D>& phi, const CellFie
     const bool potential = c.method == ControlMethod::Potential;
     for (int a = 0; a < D; ++a) {
         for_each_face(g, a, [&](const IVec<D>& hi, Index f) {
-            IVec<D> lo = hi;
-            lo[a] -= 1;
+            const IVec<D> lo = hi - unit<D>(a);
             if (lo[a] < 0 || hi[a] >= g.res[a]) return;  // the walls' normal velocity stays prescribed
             const Index il = g.index(lo), ih = g.index(hi);
             // A face of the controlled phase: either side in it (liquid, or in bubble mode a pocket).

@@ -43,8 +43,7 @@ void PoissonSystem<D>::assemble_free_surface(const CellField<D>& phi, const Cell
     int clamps = 0;
     for (int a = 0; a < D; ++a) {
         for_each_face(g, a, [&](const IVec<D>& hi, Index f) {
-            IVec<D> lo = hi;
-            lo[a] -= 1;
+            const IVec<D> lo = hi - unit<D>(a);
             const bool lo_in = hi[a] > 0, hi_in = hi[a] < g.res[a];
             if (!lo_in || !hi_in) {
                 // A domain side: a Neumann wall (w = 0), or open air at p = 0 on the face itself.
@@ -97,8 +96,7 @@ void PoissonSystem<D>::assemble_two_phase(const CellField<D>& phi, const CellFie
     for (int a = 0; a < D; ++a) {
         const IVec<D> fr = g.face_res(a);
         for_each_point<D>(fr, [&](const IVec<D>& hi, Index f) {
-            IVec<D> lo = hi;
-            lo[a] -= 1;
+            const IVec<D> lo = hi - unit<D>(a);
             const bool lo_in = hi[a] > 0, hi_in = hi[a] < g.res[a];
             Real& w = w_[a][size_t(f)];
             Real& jump = jump_[a][size_t(f)];
@@ -318,8 +316,7 @@ template <int D> void PoissonSystem<D>::update_velocity(const std::vector<Real>&
         for_each_face(g, a, [&](const IVec<D>& hi, Index f) {
             const Real w = w_[a][size_t(f)];
             if (w == 0) return;
-            IVec<D> lo = hi;
-            lo[a] -= 1;
+            const IVec<D> lo = hi - unit<D>(a);
             const Real p_hi = hi[a] < g.res[a] && unknown_[size_t(g.index(hi))] ? p[size_t(g.index(hi))] : 0;
             const Real p_lo = lo[a] >= 0 && unknown_[size_t(g.index(lo))] ? p[size_t(g.index(lo))] : 0;
             u.u[a][size_t(f)] -= dt * w * (p_hi - p_lo - jump_[a][size_t(f)]);

@@ -18,7 +18,12 @@ template <int D> struct DimTraits {
     static constexpr int n_corners = 1 << D;   // corners of a cell
 };
 
-// Unit vector along axis a.
-template <int D> inline IVec<D> unit(int a) { IVec<D> e = IVec<D>::Zero(); e[a] = 1; return e; }
+// Unit vector along axis a. Every coordinate set by a compile-time index: a store at the run-time index a would leave the
+// vector in memory, and reading it back whole stalls on store forwarding (docs/performance.md).
+template <int D> inline IVec<D> unit(int a) {
+    IVec<D> e;
+    for (int b = 0; b < D; ++b) e[b] = b == a;
+    return e;
+}
 
 }  // namespace aq
