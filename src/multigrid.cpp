@@ -180,25 +180,35 @@ template <int D> void MultigridPreconditioner<D>::coarsen(const Level& f, Level&
 // Cells next to a Dirichlet face (the diagonal exceeds the couplings) or a coefficient jump (the
 // couplings differ by more than 4x): where the coarse grid represents the error worst.
 template <int D> void MultigridPreconditioner<D>::find_boundary(Level& L) const {
-    L.boundary.clear();
-    for (Index i = 0; i < L.n; ++i) {
-        if (!L.active[size_t(i)]) continue;
-        Index rest = i;
-        float sum = 0, lo = std::numeric_limits<float>::max(), hi = 0;
-        for (int a = 0; a < D; ++a) {
-            const int ca = int(rest % L.res[a]);
-            rest /= L.res[a];
-            const Index s = L.stride[size_t(a)];
-            for (float k : {ca > 0 ? L.up[size_t(a)][size_t(i - s)] : 0.f, L.up[size_t(a)][size_t(i)]}) {
-                if (k == 0) continue;
-                sum -= k;
-                lo = std::min(lo, -k);
-                hi = std::max(hi, -k);
+    // Rows in parallel, each listing its own cells; the rows' lists are joined in row order, so the
+    // list (and the boundary sweeps' order) is the serial one.
+    const int nx = L.res[0];
+    const Index rows = L.n / nx;
+    std::vector<std::vector<Index>> found(static_cast<size_t>(rows));
+#pragma omp parallel for schedule(static)
+    for (Index row = 0; row < rows; ++row) {
+        const auto [lo_x, hi_x] = L.span[size_t(row)];
+        for (Index i = row * nx + lo_x; i < row * nx + hi_x; ++i) {
+            if (!L.active[size_t(i)]) continue;
+            Index rest = i;
+            float sum = 0, lo = std::numeric_limits<float>::max(), hi = 0;
+            for (int a = 0; a < D; ++a) {
+                const int ca = int(rest % L.res[a]);
+                rest /= L.res[a];
+                const Index s = L.stride[size_t(a)];
+                for (float k : {ca > 0 ? L.up[size_t(a)][size_t(i - s)] : 0.f, L.up[size_t(a)][size_t(i)]}) {
+                    if (k == 0) continue;
+                    sum -= k;
+                    lo = std::min(lo, -k);
+                    hi = std::max(hi, -k);
+                }
             }
+            const float d = L.diag[size_t(i)];
+            if (d > 1.01f * sum || hi > 4 * lo) found[size_t(row)].push_back(i);
         }
-        const float d = L.diag[size_t(i)];
-        if (d > 1.01f * sum || hi > 4 * lo) L.boundary.push_back(i);
     }
+    L.boundary.clear();
+    for (const std::vector<Index>& f : found) L.boundary.insert(L.boundary.end(), f.begin(), f.end());
 }
 
 template <int D> void MultigridPreconditioner<D>::factor_coarsest() {
@@ -265,9 +275,10 @@ template <int D> void MultigridPreconditioner<D>::setup(const PoissonSystem<D>& 
     load_finest(A);
     for (size_t l = 1; l < levels_.size(); ++l) coarsen(levels_[l - 1], levels_[l]);
     for (Level& L : levels_) {
+#pragma omp parallel for schedule(static)
         for (Index i = 0; i < L.n; ++i) L.inv_diag[size_t(i)] = L.active[size_t(i)] ? 1.f / L.diag[size_t(i)] : 0.f;
-        find_boundary(L);
         find_spans(L);
+        find_boundary(L);  // within the spans
         interpolation_weights(L);
     }
     factor_coarsest();
