@@ -5,7 +5,7 @@ add_library(aquaform_core STATIC
   grid.cpp
   shapes.cpp
   interpolate.cpp
-  velocity_avx2.cpp
+  sample_avx2.cpp
   level_set.cpp
   advect.cpp
   extrapolate.cpp

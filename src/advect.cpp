@@ -110,10 +110,11 @@ template <int D> void advect_scalar(const CellField<D>& q, const FaceField<D>& u
             mid[k] = x[k] - 0.5 * dt * velocity_at_cell(u, c);
         }
         sample_velocities(u, mid, v, m);
-        for (int k = 0; k < m; ++k) {
-            const Vec<D> x0 = x[k] - dt * v[k];
-            q_new[i0 + k] = cubic ? sample_cubic(q, x0) : sample(q, x0);
-        }
+        for (int k = 0; k < m; ++k) x[k] = x[k] - dt * v[k];  // the departure points
+        if (cubic)
+            for (int k = 0; k < m; ++k) q_new[i0 + k] = sample_cubic(q, x[k]);
+        else
+            sample_cells(q, x, q_new.data.data() + i0, m);
     });
 }
 
@@ -170,10 +171,13 @@ void advect_velocity(const FaceField<D>& u, Real dt, bool cubic, FaceField<D>& u
                 face[n++] = i0 + k;
             }
             sample_velocities(u, mid, v, n);
-            for (int k = 0; k < n; ++k) {
-                const Vec<D> x0 = x[k] - dt * v[k];
-                u_new.u[a][size_t(face[k])] = cubic ? sample_face_cubic(u, a, x0) : sample_face(u, a, x0);
-            }
+            for (int k = 0; k < n; ++k) x[k] = x[k] - dt * v[k];  // the departure points
+            Real sampled[k_run];
+            if (cubic)
+                for (int k = 0; k < n; ++k) sampled[k] = sample_face_cubic(u, a, x[k]);
+            else
+                sample_faces(u, a, x, sampled, n);
+            for (int k = 0; k < n; ++k) u_new.u[a][size_t(face[k])] = sampled[k];
         });
     }
 }

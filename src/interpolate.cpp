@@ -1,7 +1,7 @@
 // Linear, clamped-cubic and smooth Hermite sampling (see interpolate.h).
 #include "interpolate.h"
 
-#include "velocity_avx2.h"
+#include "sample_avx2.h"
 
 #include <algorithm>
 #include <cmath>
@@ -297,6 +297,44 @@ template <int D> inline Vec<D> velocity_at(const FaceField<D>& u, const Vec<D>& 
 
 template <int D> Vec<D> sample_velocity(const FaceField<D>& u, const Vec<D>& x) { return velocity_at(u, x); }
 
+namespace {
+
+// out[k] = linear_at(data, res, g[k]), four at a time where the processor can (the same bits).
+template <int D> void linear_batch(const std::vector<Real>& data, const IVec<D>& res, const Vec<D>* g, Real* out, Index n) {
+    Index k = 0;
+    if (linear_avx2_usable(Index(data.size()))) {
+        k = n - n % 4;
+        linear_avx2<D>(data.data(), res, g, out, k);
+    }
+    for (; k < n; ++k) {
+        Real gc[D];
+        for (int a = 0; a < D; ++a) gc[a] = g[k][a];
+        out[k] = linear_at<D>(data.data(), res, gc);
+    }
+}
+
+constexpr Index k_batch = 64;  // points converted to grid coordinates at a time
+
+}  // namespace
+
+template <int D> void sample_cells(const CellField<D>& f, const Vec<D>* x, Real* out, Index n) {
+    Vec<D> g[k_batch];
+    for (Index k0 = 0; k0 < n; k0 += k_batch) {
+        const Index m = std::min(k_batch, n - k0);
+        for (Index k = 0; k < m; ++k) g[k] = cell_coords(f.shape, x[k0 + k]);
+        linear_batch<D>(f.data, f.shape.res, g, out + k0, m);
+    }
+}
+
+template <int D> void sample_faces(const FaceField<D>& u, int axis, const Vec<D>* x, Real* out, Index n) {
+    Vec<D> g[k_batch];
+    for (Index k0 = 0; k0 < n; k0 += k_batch) {
+        const Index m = std::min(k_batch, n - k0);
+        for (Index k = 0; k < m; ++k) g[k] = face_coords(u.shape, axis, x[k0 + k]);
+        linear_batch<D>(u.u[size_t(axis)], u.shape.face_res(axis), g, out + k0, m);
+    }
+}
+
 template <int D> void sample_velocities(const FaceField<D>& u, const Vec<D>* x, Vec<D>* v, Index n) {
     Index k = 0;
     if (velocities_avx2_usable(u)) {  // four at a time where the processor can (the same bits)
@@ -318,7 +356,9 @@ template <int D> void sample_velocities(const FaceField<D>& u, const Vec<D>* x, 
     template Real sample_face<D>(const FaceField<D>&, int, const Vec<D>&);                   \
     template Real sample_face_cubic<D>(const FaceField<D>&, int, const Vec<D>&);             \
     template Vec<D> sample_velocity<D>(const FaceField<D>&, const Vec<D>&);                \
-    template void sample_velocities<D>(const FaceField<D>&, const Vec<D>*, Vec<D>*, Index);
+    template void sample_velocities<D>(const FaceField<D>&, const Vec<D>*, Vec<D>*, Index);       \
+    template void sample_cells<D>(const CellField<D>&, const Vec<D>*, Real*, Index);               \
+    template void sample_faces<D>(const FaceField<D>&, int, const Vec<D>*, Real*, Index);
 AQ_INSTANTIATE(2)
 AQ_INSTANTIATE(3)
 #undef AQ_INSTANTIATE

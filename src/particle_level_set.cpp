@@ -32,6 +32,12 @@ template <int D> Vec<D> clamp_to_domain(const GridShape<D>& g, Vec<D> x) {
 
 }  // namespace
 
+template <int D> template <class F> void ParticleLevelSet<D>::for_each_block(F&& f) const {
+    const Index n = Index(x_.size()), blocks = (n + k_block - 1) / k_block;
+#pragma omp parallel for schedule(static)
+    for (Index b = 0; b < blocks; ++b) f(b * k_block, std::min(k_block, n - b * k_block));
+}
+
 template <int D> void ParticleLevelSet<D>::add_particles(const CellField<D>& phi, const IVec<D>& c, int n) {
     const GridShape<D>& g = phi.shape;
     const Real h = g.h;
@@ -82,32 +88,36 @@ template <int D> void ParticleLevelSet<D>::advect(const FaceField<D>& u, Real dt
     // Shu-Osher TVD RK3 (Enright et al. advect particles at third order). A particle's three
     // stages depend on each other, so the particles go in blocks, stage by stage: the samples of a
     // block are independent and the processor overlaps their memory reads (docs/performance.md).
-    constexpr Index block = 16;
-    const Index n = Index(x_.size()), blocks = (n + block - 1) / block;
-#pragma omp parallel for schedule(static)
-    for (Index b = 0; b < blocks; ++b) {
-        const Index p0 = b * block, m = std::min(block, n - p0);
+    for_each_block([&](Index p0, Index m) {
         Vec<D>* x = x_.data() + p0;
-        Vec<D> x1[block], x2[block], v[block];
+        Vec<D> x1[k_block], x2[k_block], v[k_block];
         sample_velocities(u, x, v, m);
         for (Index k = 0; k < m; ++k) x1[k] = clamp(Vec<D>(x[k] + dt * v[k]));
         sample_velocities(u, x1, v, m);
         for (Index k = 0; k < m; ++k) x2[k] = clamp(Vec<D>(0.75 * x[k] + 0.25 * (x1[k] + dt * v[k])));
         sample_velocities(u, x2, v, m);
         for (Index k = 0; k < m; ++k) x[k] = clamp(Vec<D>(x[k] / 3 + 2.0 / 3 * (x2[k] + dt * v[k])));
-    }
+    });
 }
 
 // The particles that have escaped (on the wrong side of phi by more than their radius), in
 // order. The test runs in parallel; it is the costly part, as few particles escape in a step.
 template <int D> std::vector<Index> ParticleLevelSet<D>::escaped(const CellField<D>& phi, bool use_air) const {
     std::vector<char> out(x_.size(), 0);
-#pragma omp parallel for schedule(static)
-    for (Index p = 0; p < Index(x_.size()); ++p) {
-        const Real s = s_[size_t(p)];
-        if (s > 0 && !use_air) continue;
-        out[size_t(p)] = !(s * sample(phi, x_[size_t(p)]) >= -r_[size_t(p)]);  // not within its radius on its side
-    }
+    for_each_block([&](Index p0, Index m) {
+        Vec<D> x[k_block];
+        std::fill_n(x, k_block, Vec<D>::Zero());  // the first n are set below; GCC cannot tell
+        Index which[k_block];
+        Index n = 0;
+        for (Index p = p0; p < p0 + m; ++p)
+            if (s_[size_t(p)] < 0 || use_air) { x[n] = x_[size_t(p)]; which[n++] = p; }
+        Real phi_x[k_block];
+        sample_cells(phi, x, phi_x, n);
+        for (Index k = 0; k < n; ++k) {
+            const Index p = which[k];
+            out[size_t(p)] = !(s_[size_t(p)] * phi_x[k] >= -r_[size_t(p)]);  // not within its radius on its side
+        }
+    });
     std::vector<Index> list;
     for (size_t p = 0; p < out.size(); ++p)
         if (out[p]) list.push_back(Index(p));
@@ -143,12 +153,15 @@ template <int D> Index ParticleLevelSet<D>::correct(CellField<D>& phi, bool use_
 
 template <int D> void ParticleLevelSet<D>::adjust_radii(const CellField<D>& phi) {
     const Real h = phi.shape.h;
-#pragma omp parallel for schedule(static)
-    for (Index p = 0; p < Index(x_.size()); ++p) {
-        const Real sp = s_[size_t(p)] * sample(phi, x_[size_t(p)]);
-        if (sp < 0) continue;  // still escaped: keep its radius (it is an under-resolved feature)
-        r_[size_t(p)] = std::clamp(sp, params_.r_min * h, params_.r_max * h);
-    }
+    for_each_block([&](Index p0, Index m) {
+        Real phi_x[k_block];
+        sample_cells(phi, x_.data() + p0, phi_x, m);
+        for (Index p = p0; p < p0 + m; ++p) {
+            const Real sp = s_[size_t(p)] * phi_x[p - p0];
+            if (sp < 0) continue;  // still escaped: keep its radius (it is an under-resolved feature)
+            r_[size_t(p)] = std::clamp(sp, params_.r_min * h, params_.r_max * h);
+        }
+    });
 }
 
 template <int D> void ParticleLevelSet<D>::reseed(const CellField<D>& phi) {
@@ -156,8 +169,11 @@ template <int D> void ParticleLevelSet<D>::reseed(const CellField<D>& phi) {
     const Real h = g.h;
     // Far from the interface a particle carries no information; escaped ones near it stay.
     std::vector<char> keep(x_.size());
-#pragma omp parallel for schedule(static)
-    for (Index p = 0; p < Index(x_.size()); ++p) keep[size_t(p)] = !(std::abs(sample(phi, x_[size_t(p)])) > (params_.band + 1) * h);
+    for_each_block([&](Index p0, Index m) {
+        Real phi_x[k_block];
+        sample_cells(phi, x_.data() + p0, phi_x, m);
+        for (Index p = p0; p < p0 + m; ++p) keep[size_t(p)] = !(std::abs(phi_x[p - p0]) > (params_.band + 1) * h);
+    });
     std::vector<int> count(size_t(g.n_cells()), 0);
     size_t kept = 0;
     for (size_t p = 0; p < x_.size(); ++p) {

@@ -42,6 +42,11 @@ public:
 
 private:
     int per_cell() const { return D == 2 ? params_.per_cell_2d : params_.per_cell_3d; }
+    // Calls f(p0, m) for the particles [p0, p0 + m) in blocks of at most k_block, in parallel:
+    // the loops sample the grid a block at a time (interpolate.h's batched samplers), so the
+    // samples' memory reads overlap, and four go at once where the processor has AVX2.
+    static constexpr Index k_block = 16;
+    template <class F> void for_each_block(F&& f) const;
     // Indices of the particles outside their side of phi by more than their radius (§3.2).
     std::vector<Index> escaped(const CellField<D>& phi, bool use_air) const;
     // Adds n particles to cell c of phi's grid.

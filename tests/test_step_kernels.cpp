@@ -152,9 +152,9 @@ TEST_CASE_TEMPLATE("sample_velocity is sample_face along each axis, up to round-
     }
 }
 
-// sample_velocities takes four points at a time with AVX2 where the processor has it; it must
-// give sample_velocity's bits, for points inside, outside, on the sides and non-finite.
-TEST_CASE_TEMPLATE("sample_velocities gives sample_velocity's bits, four at a time or one, non-finite points too", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
+// The batched samplers take four points at a time with AVX2 where the processor has it; they
+// must give the scalar samplers' bits, for points inside, outside, on the sides and non-finite.
+TEST_CASE_TEMPLATE("sample_velocities, sample_cells and sample_faces give the scalar samplers' bits, non-finite points too", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
     constexpr int D = DimT::value;
     const Real inf = std::numeric_limits<Real>::infinity(), nan = std::numeric_limits<Real>::quiet_NaN();
     for (const GridShape<D>& g : oracle_grids<D>()) {
@@ -168,14 +168,27 @@ TEST_CASE_TEMPLATE("sample_velocities gives sample_velocity's bits, four at a ti
             if (k % 13 == 6) p[k % D] = k % 3 == 0 ? nan : (k % 3 == 1 ? inf : -inf);
             x.push_back(p);
         }
+        auto same = [](Real p, Real q) { return (p == q && std::signbit(p) == std::signbit(q)) || (std::isnan(p) && std::isnan(q)); };
         std::vector<Vec<D>> v(x.size());
         sample_velocities(u, x.data(), v.data(), Index(x.size()));
         int differ = 0;
         for (size_t k = 0; k < x.size(); ++k) {
             const Vec<D> w = sample_velocity(u, x[k]);
-            for (int a = 0; a < D; ++a) differ += !(v[k][a] == w[a] && std::signbit(v[k][a]) == std::signbit(w[a]));
+            for (int a = 0; a < D; ++a) differ += !same(v[k][a], w[a]);
         }
         CHECK(differ == 0);
+        const CellField<D> phi = column_and_drop(g);
+        std::vector<Real> s(x.size());
+        sample_cells(phi, x.data(), s.data(), Index(x.size()));
+        int differ_cells = 0;
+        for (size_t k = 0; k < x.size(); ++k) differ_cells += !same(s[k], sample(phi, x[k]));
+        CHECK(differ_cells == 0);
+        for (int a = 0; a < D; ++a) {
+            sample_faces(u, a, x.data(), s.data(), Index(x.size()));
+            int differ_faces = 0;
+            for (size_t k = 0; k < x.size(); ++k) differ_faces += !same(s[k], sample_face(u, a, x[k]));
+            CHECK(differ_faces == 0);
+        }
     }
 }
 

@@ -1,7 +1,7 @@
-// AVX2 velocity sampling (see velocity_avx2.h). Every line mirrors interpolate.cpp's locate_axis,
+// AVX2 multilinear sampling (see sample_avx2.h). Every line mirrors interpolate.cpp's locate_axis,
 // blend_corners and sample_velocity, lane by lane: plain multiplies and adds in the same order
 // (no FMA, which would round differently), the same clamps, the same truncation.
-#include "velocity_avx2.h"
+#include "sample_avx2.h"
 
 #include <limits>
 
@@ -95,7 +95,32 @@ template <int D> AQ_AVX2 void velocities4(const FaceField<D>& u, const Vec<D>* x
     }
 }
 
+// linear_at for four points at index-space coordinates g.
+template <int D> AQ_AVX2 void linear4(const Real* data, const IVec<D>& res, const Vec<D>* g, Real* out) {
+    __m128i i0 = _mm_setzero_si128();
+    Index s = 1, stride[D];
+    __m256d f[D];
+    for (int a = 0; a < D; ++a) {
+        const int r = res[a];
+        __m128i i;
+        locate4(r, _mm256_set_pd(g[3][a], g[2][a], g[1][a], g[0][a]), i, f[a]);
+        stride[a] = r > 1 ? s : 0;
+        i0 = _mm_add_epi32(i0, _mm_mullo_epi32(i, _mm_set1_epi32(int(s))));
+        s *= r;
+    }
+    _mm256_storeu_pd(out, blend4<D>(stride, f, Corners{data, i0}));
+}
+
 }  // namespace
+
+bool linear_avx2_usable(Index n) {
+    static const bool cpu = __builtin_cpu_supports("avx2");
+    return cpu && n < Index(std::numeric_limits<int>::max());
+}
+
+template <int D> void linear_avx2(const Real* data, const IVec<D>& res, const Vec<D>* g, Real* out, Index n) {
+    for (Index k = 0; k + 4 <= n; k += 4) linear4<D>(data, res, g + k, out + k);
+}
 
 template <int D> bool velocities_avx2_usable(const FaceField<D>& u) {
     static const bool cpu = __builtin_cpu_supports("avx2");
@@ -115,6 +140,8 @@ template <int D> void velocities_avx2(const FaceField<D>& u, const Vec<D>* x, Ve
 
 template <int D> bool velocities_avx2_usable(const FaceField<D>&) { return false; }
 template <int D> void velocities_avx2(const FaceField<D>&, const Vec<D>*, Vec<D>*, Index) {}
+bool linear_avx2_usable(Index) { return false; }
+template <int D> void linear_avx2(const Real*, const IVec<D>&, const Vec<D>*, Real*, Index) {}
 
 #endif
 
@@ -122,5 +149,7 @@ template bool velocities_avx2_usable<2>(const FaceField<2>&);
 template bool velocities_avx2_usable<3>(const FaceField<3>&);
 template void velocities_avx2<2>(const FaceField<2>&, const Vec<2>*, Vec<2>*, Index);
 template void velocities_avx2<3>(const FaceField<3>&, const Vec<3>*, Vec<3>*, Index);
+template void linear_avx2<2>(const Real*, const IVec<2>&, const Vec<2>*, Real*, Index);
+template void linear_avx2<3>(const Real*, const IVec<3>&, const Vec<3>*, Real*, Index);
 
 }  // namespace aq
