@@ -2,7 +2,9 @@
 // the batched samplers of interpolate.h (sample_velocities, sample_cells, sample_faces) behind
 // the particles' Runge-Kutta stages and escape tests and the back-traces of advection, the
 // hottest loops of a step (docs/performance.md). The same operations in the same order as the
-// scalar samplers, so the same bits (tests/test_step_kernels.cpp).
+// scalar samplers, so the same bits (tests/test_step_kernels.cpp), with one exception: where the
+// sampled data itself holds NaNs, the result is a NaN either way, but in 3D not always with the
+// same sign and payload (the compiler orders the scalar blend's operands its own way).
 #pragma once
 #include "grid.h"
 

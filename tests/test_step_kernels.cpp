@@ -177,6 +177,15 @@ TEST_CASE_TEMPLATE("sample_velocities, sample_cells and sample_faces give the sc
             for (int a = 0; a < D; ++a) differ += !same(v[k][a], w[a]);
         }
         CHECK(differ == 0);
+        for (Index n = 1; n < 8; ++n) {  // every tail length after the groups of four
+            sample_velocities(u, x.data() + 100, v.data(), n);
+            int differ_tail = 0;
+            for (Index k = 0; k < n; ++k) {
+                const Vec<D> w = sample_velocity(u, x[size_t(100 + k)]);
+                for (int a = 0; a < D; ++a) differ_tail += !same(v[size_t(k)][a], w[a]);
+            }
+            CHECK(differ_tail == 0);
+        }
         const CellField<D> phi = column_and_drop(g);
         std::vector<Real> s(x.size());
         sample_cells(phi, x.data(), s.data(), Index(x.size()));
