@@ -2,6 +2,7 @@
 #include "air_pockets.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -25,6 +26,11 @@ std::vector<char> enclosed_air(const CellField<D>& phi, const std::array<WallTyp
         }
         return false;
     };
+    // Neighbours by flat index (an IVec with one coordinate changed per neighbour stalls on
+    // store forwarding; docs/performance.md).
+    std::array<Index, D> stride;
+    Index st = 1;
+    for (int a = 0; a < D; ++a) { stride[size_t(a)] = st; st *= g.res[a]; }
     // 0 = not visited, 1 = pocket, 2 = atmosphere; one breadth-first fill per component.
     std::vector<char> state(size_t(n), 0), pocket(size_t(n), 0);
     std::vector<Index> component, queue;
@@ -42,10 +48,8 @@ std::vector<char> enclosed_air(const CellField<D>& phi, const std::array<WallTyp
             escapes = escapes || on_escape_side(c);
             for (int a = 0; a < D; ++a)
                 for (int s = -1; s <= 1; s += 2) {
-                    IVec<D> nb = c;
-                    nb[a] += s;
-                    if (!g.inside(nb)) continue;
-                    const Index j = g.index(nb);
+                    if (s < 0 ? c[a] == 0 : c[a] == g.res[a] - 1) continue;  // outside the grid
+                    const Index j = i + s * stride[size_t(a)];
                     if (phi[j] < 0 || state[size_t(j)]) continue;
                     state[size_t(j)] = 1;
                     queue.push_back(j);
@@ -62,17 +66,16 @@ std::vector<char> enclosed_air(const CellField<D>& phi, const std::array<WallTyp
 template <int D> std::vector<char> dilate(const GridShape<D>& grid, const std::vector<char>& mask, int radius) {
     // One pass per axis of a 1D max filter: separable, so the box costs D passes, not (2r+1)^D.
     std::vector<char> cur = mask, next(mask.size());
+    Index stride = 1;
     for (int a = 0; a < D; ++a) {
         for_each_cell(grid, [&](const IVec<D>& c, Index i) {
             char v = 0;
-            IVec<D> q = c;
-            for (int o = -radius; o <= radius && !v; ++o) {
-                q[a] = c[a] + o;
-                if (q[a] >= 0 && q[a] < grid.res[a]) v = cur[size_t(grid.index(q))];
-            }
+            const int lo = std::max(-radius, -c[a]), hi = std::min(radius, grid.res[a] - 1 - c[a]);
+            for (int o = lo; o <= hi && !v; ++o) v = cur[size_t(i + o * stride)];
             next[size_t(i)] = v;
         });
         std::swap(cur, next);
+        stride *= grid.res[a];
     }
     return cur;
 }
