@@ -66,19 +66,19 @@ template <int D> Vec<D> velocity_at_face(const FaceField<D>& u, int a, const IVe
     return v;
 }
 
-// Calls f(c, i, m) for runs of up to k_run consecutive points along axis 0 of a box of
-// resolution r (c: the first point's coordinates, i its flat index), the rows in parallel. The
-// back-traces of a run are independent, so each stage is done for the whole run before the next
-// (midpoints, their velocities, the samples): the processor overlaps the samples' memory reads,
-// as it cannot within one back-trace's chain (docs/performance.md).
-constexpr int k_run = 32;
-
 // The flat-index step from a cell to its neighbour along axis a.
 template <int D> Index cell_stride(const IVec<D>& res, int a) {
     Index s = 1;
     for (int b = 0; b < a; ++b) s *= res[b];
     return s;
 }
+
+// Calls f(c, i, m) for runs of up to k_run consecutive points along axis 0 of a box of
+// resolution r (c: the first point's coordinates, i its flat index), the rows in parallel. The
+// back-traces of a run are independent, so each stage is done for the whole run before the next
+// (midpoints, their velocities, the samples): the processor overlaps the samples' memory reads,
+// as it cannot within one back-trace's chain (docs/performance.md).
+constexpr int k_run = 32;
 template <int D, class F> void for_each_run(const IVec<D>& r, F&& f) {
     const Index rows = GridShape<D>::count(r) / r[0];
 #pragma omp parallel for schedule(static)

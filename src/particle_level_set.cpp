@@ -110,7 +110,7 @@ template <int D> std::vector<Index> ParticleLevelSet<D>::escaped(const CellField
         Index which[k_block];
         Index n = 0;
         for (Index p = p0; p < p0 + m; ++p)
-            if (s_[size_t(p)] < 0 || use_air) { x[n] = x_[size_t(p)]; which[n++] = p; }
+            if (use_air || !(s_[size_t(p)] > 0)) { x[n] = x_[size_t(p)]; which[n++] = p; }  // tested particles only
         Real phi_x[k_block];
         sample_cells(phi, x, phi_x, n);
         for (Index k = 0; k < n; ++k) {
