@@ -66,13 +66,6 @@ template <int D> Vec<D> velocity_at_face(const FaceField<D>& u, int a, const IVe
     return v;
 }
 
-// The flat-index step from a cell to its neighbour along axis a.
-template <int D> Index cell_stride(const IVec<D>& res, int a) {
-    Index s = 1;
-    for (int b = 0; b < a; ++b) s *= res[b];
-    return s;
-}
-
 // Calls f(c, i, m) for runs of up to k_run consecutive points along axis 0 of a box of
 // resolution r (c: the first point's coordinates, i its flat index), the rows in parallel. The
 // back-traces of a run are independent, so each stage is done for the whole run before the next
@@ -153,17 +146,14 @@ void advect_velocity(const FaceField<D>& u, Real dt, bool cubic, FaceField<D>& u
             Index face[k_run];
             int n = 0;
             const int x_first = c[0];
-            // The cells below and above face (a, c) by flat index: c's own (absent at the top
-            // side) and the one a stride before it (absent at the bottom). Plain integers: the
-            // IVec copy with one coordinate changed per face cost more than the test itself.
-            const Index above0 = GridShape<D>::flat(g.res, c), below = cell_stride(g.res, a);
             for (int k = 0; k < m; ++k) {
                 c[0] = x_first + k;
                 if (near_phi) {
-                    const bool has_above = c[a] < g.res[a], has_below = c[a] > 0;
-                    const Index above = above0 + k;
+                    Index lo, hi;
+                    bool has_lo, has_hi;
+                    face_cells<D>(g.res, a, c, lo, hi, has_lo, has_hi);
                     const std::vector<Real>& phi = near_phi->data;
-                    const bool near = (has_above && phi[size_t(above)] < band) || (has_below && phi[size_t(above - below)] < band);
+                    const bool near = (has_hi && phi[size_t(hi)] < band) || (has_lo && phi[size_t(lo)] < band);
                     if (!near) continue;  // stays 0
                 }
                 x[n] = g.face_center(a, c);

@@ -29,8 +29,7 @@ std::vector<char> enclosed_air(const CellField<D>& phi, const std::array<WallTyp
     // Neighbours by flat index (an IVec with one coordinate changed per neighbour stalls on
     // store forwarding; docs/performance.md).
     std::array<Index, D> stride;
-    Index st = 1;
-    for (int a = 0; a < D; ++a) { stride[size_t(a)] = st; st *= g.res[a]; }
+    for (int a = 0; a < D; ++a) stride[size_t(a)] = GridShape<D>::stride(g.res, a);
     // 0 = not visited, 1 = pocket, 2 = atmosphere; one breadth-first fill per component.
     std::vector<char> state(size_t(n), 0), pocket(size_t(n), 0);
     std::vector<Index> component, queue;
@@ -66,8 +65,8 @@ std::vector<char> enclosed_air(const CellField<D>& phi, const std::array<WallTyp
 template <int D> std::vector<char> dilate(const GridShape<D>& grid, const std::vector<char>& mask, int radius) {
     // One pass per axis of a 1D max filter: separable, so the box costs D passes, not (2r+1)^D.
     std::vector<char> cur = mask, next(mask.size());
-    Index stride = 1;
     for (int a = 0; a < D; ++a) {
+        const Index stride = GridShape<D>::stride(grid.res, a);
         for_each_cell(grid, [&](const IVec<D>& c, Index i) {
             char v = 0;
             const int lo = std::max(-radius, -c[a]), hi = std::min(radius, grid.res[a] - 1 - c[a]);
@@ -75,7 +74,6 @@ template <int D> std::vector<char> dilate(const GridShape<D>& grid, const std::v
             next[size_t(i)] = v;
         });
         std::swap(cur, next);
-        stride *= grid.res[a];
     }
     return cur;
 }

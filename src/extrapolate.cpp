@@ -9,19 +9,6 @@ namespace aq {
 
 namespace {
 
-// The flat indices of the cells below and above face c of axis a (c - e_a and c), and whether
-// each is inside the grid. The index of the one outside is not to be read.
-template <int D> inline void face_cells(const IVec<D>& res, int a, const IVec<D>& c, Index& lo, Index& hi, bool& has_lo,
-                                        bool& has_hi) {
-    Index i = c[D - 1], stride = 1;  // the flat cell index of c (one past the grid when c[a] = res[a])
-    for (int b = D - 2; b >= 0; --b) i = i * res[b] + c[b];
-    for (int b = 0; b < a; ++b) stride *= res[b];
-    lo = i - stride;
-    hi = i;
-    has_lo = c[a] > 0;
-    has_hi = c[a] < res[a];
-}
-
 // phi at face c of axis a: the mean of the two cells (the one cell at a domain side).
 template <int D> inline Real phi_at_face(const CellField<D>& phi, int a, const IVec<D>& c) {
     Index lo, hi;

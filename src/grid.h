@@ -39,6 +39,8 @@ template <int D> struct GridShape {
     Real cell_volume() const;
 
     static Index count(const IVec<D>& r) { Index n = 1; for (int a = 0; a < D; ++a) n *= r[a]; return n; }
+    // The flat-index step to the next point along axis a of an x-fastest box of resolution r.
+    static Index stride(const IVec<D>& r, int a) { Index s = 1; for (int b = 0; b < a; ++b) s *= r[b]; return s; }
     static Index flat(const IVec<D>& r, const IVec<D>& c) {
         Index i = c[D - 1];
         for (int a = D - 2; a >= 0; --a) i = i * r[a] + c[a];
@@ -118,5 +120,17 @@ template <int D, class F> void for_each_point_swept(const IVec<D>& r, int dirs, 
 
 template <int D, class F> void for_each_cell(const GridShape<D>& s, F&& f) { for_each_point<D>(s.res, f); }
 template <int D, class F> void for_each_face(const GridShape<D>& s, int axis, F&& f) { for_each_point<D>(s.face_res(axis), f); }
+
+// The flat indices of the cells below and above face c of axis a (c - e_a and c) in a grid of
+// resolution res, and whether each is inside the grid; the index of one outside is not to be
+// read. Plain integers: an IVec copied with one coordinate changed stalls the load that follows
+// on store forwarding, which cost the hot face loops more than their work (docs/performance.md).
+template <int D>
+inline void face_cells(const IVec<D>& res, int a, const IVec<D>& c, Index& lo, Index& hi, bool& has_lo, bool& has_hi) {
+    hi = GridShape<D>::flat(res, c);  // one past the grid when c[a] = res[a]
+    lo = hi - GridShape<D>::stride(res, a);
+    has_lo = c[a] > 0;
+    has_hi = c[a] < res[a];
+}
 
 }  // namespace aq

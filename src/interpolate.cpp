@@ -306,11 +306,7 @@ template <int D> void linear_batch(const std::vector<Real>& data, const IVec<D>&
         k = n - n % 4;
         linear_avx2<D>(data.data(), res, g, out, k);
     }
-    for (; k < n; ++k) {
-        Real gc[D];
-        for (int a = 0; a < D; ++a) gc[a] = g[k][a];
-        out[k] = linear_at<D>(data.data(), res, gc);
-    }
+    for (; k < n; ++k) out[k] = sample_linear<D>(data, res, g[k]);
 }
 
 constexpr Index k_batch = 64;  // points converted to grid coordinates at a time
