@@ -165,8 +165,12 @@ template <int D> Real eikonal_update(Real m[D], Real h) {
 // (x, y -+ 1) and before (x +- 1, y) and (x, y +- 1), which is all the sweep's order means
 // (Detrixhe, Gibou, Min 2013 use the same fact across hyperplanes), so the result is the very
 // bits of the plain order, while the k_skew independent chains overlap in the processor.
+//
+// span[row] (rows numbered by flat index / nx) holds the x range outside which every cell of the
+// row is fixed; the sweep visits only the blocks' union of those ranges (the narrow band).
 template <int D>
-void sweep_distance(std::vector<Real>& d, const std::vector<char>& fixed, const IVec<D>& res, int dirs, Real h, Real big) {
+void sweep_distance(std::vector<Real>& d, const std::vector<char>& fixed, const std::vector<std::pair<int, int>>& span,
+                    const IVec<D>& res, int dirs, Real h, Real big) {
     constexpr int k_skew = 4;
     Index stride[D];
     for (int a = 0; a < D; ++a) stride[a] = a == 0 ? 1 : stride[a - 1] * res[a - 1];
@@ -224,14 +228,20 @@ void sweep_distance(std::vector<Real>& d, const std::vector<char>& fixed, const 
         const int r0 = b * k_skew, n_rows = std::min(k_skew, ny - r0);
         int ys[k_skew];
         Index bases[k_skew];
+        int k0 = nx, k1 = 0;  // the rows' spans, in sweep order (k runs along the sweep)
         for (int r = 0; r < n_rows; ++r) {
             ys[r] = y_down ? ny - 1 - (r0 + r) : r0 + r;
             bases[r] = plane_base + ys[r] * stride[1];
+            const auto [lo, hi] = span[size_t(bases[r] / nx)];
+            if (lo >= hi) continue;
+            k0 = std::min(k0, x_down ? nx - hi : lo);
+            k1 = std::max(k1, x_down ? nx - lo : hi);
         }
-        for (int t = 0; t < nx + n_rows - 1; ++t)
+        if (k0 >= k1) return;
+        for (int t = k0; t < k1 + n_rows - 1; ++t)
             for (int r = 0; r < n_rows; ++r) {
                 const int k = t - r;  // row r is r cells behind row 0
-                if (k < 0 || k >= nx) continue;
+                if (k < k0 || k >= k1) continue;
                 update(x_down ? nx - 1 - k : k, bases[r], ys[r], has_lo, has_hi);
             }
     };
@@ -262,9 +272,49 @@ void sweep_distance(std::vector<Real>& d, const std::vector<char>& fixed, const 
     }
 }
 
+// The cells within box (Chebyshev) distance r of a marked cell, axis by axis: along each line
+// of the axis a forward and a backward scan find every cell's distance to the nearest marked
+// cell on the line. Each pass is over contiguous memory (the lines of an axis above x are taken
+// a row of x at a time), where a max filter costs 2r + 1 reads a cell and axis.
+template <int D> std::vector<char> dilate_box(const std::vector<char>& mask, const IVec<D>& res, int r) {
+    std::vector<char> cur(mask), out(mask.size());
+    Index stride = 1;
+    for (int a = 0; a < D; ++a) {
+        const int m = res[a];
+        const Index inner = stride, outer = Index(mask.size()) / (stride * m);  // cells below axis a, blocks above it
+        constexpr Index k_chunk = 512;
+        const Index chunks = (inner + k_chunk - 1) / k_chunk;
+#pragma omp parallel for schedule(static)
+        for (Index task = 0; task < outer * chunks; ++task) {
+            const Index o = task / chunks, j0 = (task % chunks) * k_chunk, j1 = std::min(inner, j0 + k_chunk);
+            const Index base = o * inner * m;
+            thread_local std::vector<int> last;
+            last.assign(size_t(j1 - j0), std::numeric_limits<int>::min() / 2);
+            for (int k = 0; k < m; ++k) {
+                const Index row = base + Index(k) * inner;
+                for (Index j = j0; j < j1; ++j) {
+                    if (cur[size_t(row + j)]) last[size_t(j - j0)] = k;
+                    out[size_t(row + j)] = k - last[size_t(j - j0)] <= r;
+                }
+            }
+            last.assign(size_t(j1 - j0), std::numeric_limits<int>::max() / 2);
+            for (int k = m - 1; k >= 0; --k) {
+                const Index row = base + Index(k) * inner;
+                for (Index j = j0; j < j1; ++j) {
+                    if (cur[size_t(row + j)]) last[size_t(j - j0)] = k;
+                    out[size_t(row + j)] = out[size_t(row + j)] || last[size_t(j - j0)] - k <= r;
+                }
+            }
+        }
+        cur.swap(out);
+        stride *= m;
+    }
+    return cur;
+}
+
 }  // namespace
 
-template <int D> void reinitialize_in_box(CellField<D>& phi, int n_rounds, bool high_order) {
+template <int D> void reinitialize_in_box(CellField<D>& phi, int n_rounds, bool high_order, Real narrow_band) {
     const GridShape<D>& g = phi.shape;
     const Index n = g.n_cells();
     const Real big = std::numeric_limits<Real>::max() / 4;
@@ -274,26 +324,21 @@ template <int D> void reinitialize_in_box(CellField<D>& phi, int n_rounds, bool 
         const Real di = interface_distance(phi, c);
         if (di >= 0) { d[size_t(i)] = di; fixed[size_t(i)] = 1; }
     });
+    // The narrow band (reinitialize): the cells within narrow_band cells (box distance) of a cell
+    // next to the interface, which holds every cell nearer than that and all the cells nearer
+    // the interface than it, so the sweeps find the same distances there. (Choosing it by
+    // |old phi| < narrow_band h instead lets it go stale: a cell clamped at the band's edge keeps
+    // that value as the surface comes nearer, where the air's velocity is 0.)
+    const Real far = narrow_band * g.h;
+    std::vector<char> band_far;
+    if (far < std::numeric_limits<Real>::infinity()) band_far = dilate_box<D>(fixed, g.res, int(std::ceil(narrow_band)));
     if (high_order) {
-        // Band: the cells within band_cells (box distance) of a cell next to the interface, by a
-        // separable max filter. It holds the 6^D interpolation stencil of every interface point
-        // and the 3^D curvature stencil of the cells next to the interface, so the next call's
-        // interpolant and the curvature read only closest-point distances.
+        // Band: the cells within band_cells (box distance) of a cell next to the interface. It
+        // holds the 6^D interpolation stencil of every interface point and the 3^D curvature
+        // stencil of the cells next to the interface, so the next call's interpolant and the
+        // curvature read only closest-point distances.
         constexpr int band_cells = 3;
-        std::vector<char> band(fixed);
-        std::vector<char> tmp(band.size());
-        for (int a = 0; a < D; ++a) {
-            for_each_cell(g, [&](const IVec<D>& c, Index i) {
-                char f = 0;
-                for (int s = -band_cells; s <= band_cells && !f; ++s) {
-                    IVec<D> nb = c;
-                    nb[a] += s;
-                    f = g.inside(nb) && band[size_t(g.index(nb))];
-                }
-                tmp[size_t(i)] = f;
-            });
-            band.swap(tmp);
-        }
+        const std::vector<char> band = dilate_box<D>(fixed, g.res, band_cells);
         const Real r_max = (band_cells + 1.5) * std::sqrt(Real(D)) * g.h;
         const std::vector<char> rough = rough_cells(phi, band);  // only read within the band
         // Cells are independent: each reads only the input phi.
@@ -312,9 +357,30 @@ template <int D> void reinitialize_in_box(CellField<D>& phi, int n_rounds, bool 
     bool any_fixed = std::any_of(fixed.begin(), fixed.end(), [](char f) { return f != 0; });
     if (!any_fixed) return;  // no interface: phi keeps its sign everywhere, nothing to measure from
 
+    // A cell beyond the narrow band is held at `big`, which the sweep skips (a fixed cell) and its
+    // neighbours read as no neighbour; it ends at +-far.
+    if (!band_far.empty()) {
+#pragma omp parallel for schedule(static)
+        for (Index i = 0; i < n; ++i)
+            if (!band_far[size_t(i)]) fixed[size_t(i)] = 1;
+    }
+    // Each row's range of cells to sweep (all of it without a band).
+    const int nx = g.res[0];
+    std::vector<std::pair<int, int>> span(size_t(n / nx));
+#pragma omp parallel for schedule(static)
+    for (Index row = 0; row < Index(span.size()); ++row) {
+        const char* f = fixed.data() + row * nx;
+        int lo = 0, hi = nx;
+        while (lo < nx && f[lo]) ++lo;
+        while (hi > lo && f[hi - 1]) --hi;
+        span[size_t(row)] = {lo, hi};
+    }
     for (int round = 0; round < n_rounds; ++round)
-        for (int dirs = 0; dirs < DimTraits<D>::n_corners; ++dirs) sweep_distance<D>(d, fixed, g.res, dirs, g.h, big);
-    for_each_cell(g, [&](const IVec<D>&, Index i) { phi[i] = phi[i] < 0 ? -d[size_t(i)] : d[size_t(i)]; });
+        for (int dirs = 0; dirs < DimTraits<D>::n_corners; ++dirs) sweep_distance<D>(d, fixed, span, g.res, dirs, g.h, big);
+    for_each_cell(g, [&](const IVec<D>&, Index i) {
+        const Real di = std::min(d[size_t(i)], far);
+        phi[i] = phi[i] < 0 ? -di : di;
+    });
 }
 
 // The domain's sides are walls, not interfaces (SPEC §2), so the distance must not feel them:
@@ -325,7 +391,7 @@ template <int D> void reinitialize_in_box(CellField<D>& phi, int n_rounds, bool 
 // only with it), and copy the interior back.
 constexpr int k_pad = 4;
 
-template <int D> void reinitialize(CellField<D>& phi, int n_rounds, bool high_order) {
+template <int D> void reinitialize(CellField<D>& phi, int n_rounds, bool high_order, Real band_cells) {
     const GridShape<D>& g = phi.shape;
     const GridShape<D> gp(g.res + IVec<D>::Constant(2 * k_pad), g.h, g.origin - Vec<D>::Constant(k_pad * g.h));
     CellField<D> padded(gp);
@@ -346,7 +412,7 @@ template <int D> void reinitialize(CellField<D>& phi, int n_rounds, bool high_or
             padded[i] = padded(e) + m * (padded(e) - padded(q));
         });
     }
-    reinitialize_in_box(padded, n_rounds, high_order);
+    reinitialize_in_box(padded, n_rounds, high_order, band_cells);
     for_each_cell(g, [&](const IVec<D>& c, Index i) { phi[i] = padded(c + IVec<D>::Constant(k_pad)); });
 }
 
@@ -480,7 +546,7 @@ template <int D> Real liquid_volume(const CellField<D>& phi) { return overlap<D>
 template <int D> Real iou(const CellField<D>& phi, const CellField<D>& phi_target) { return overlap<D>(phi, &phi_target).iou(); }
 
 #define AQ_INSTANTIATE(D)                                                    \
-    template void reinitialize<D>(CellField<D>&, int, bool);                 \
+    template void reinitialize<D>(CellField<D>&, int, bool, Real);           \
     template Vec<D> gradient<D>(const CellField<D>&, const IVec<D>&);        \
     template Real curvature<D>(const CellField<D>&, const IVec<D>&);         \
     template std::vector<Crossing<D>> interface_crossings<D>(const CellField<D>&); \

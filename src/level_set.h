@@ -3,6 +3,7 @@
 #pragma once
 #include "grid.h"
 
+#include <limits>
 #include <vector>
 
 namespace aq {
@@ -18,7 +19,16 @@ namespace aq {
 // (see reinitialize's padding across the domain sides) it keeps the first-order values.
 // Off by default: it is for surface tension; the particle level set's area bounds were tuned
 // with the first-order distances (single vortex: -1.06 % instead of -0.78 % with it on).
-template <int D> void reinitialize(CellField<D>& phi, int n_rounds = 2, bool high_order = false);
+//
+// band_cells (a narrow band, Adalsteinsson & Sethian 1995; Peng et al. 1999): only the cells
+// within band_cells (box distance) of a cell next to a sign change are swept, and phi beyond
+// them is set to +-band_cells h, so a call costs the band's share of the grid instead of all of
+// it. Within the band the distances are those of the whole-grid sweep, bit for bit below
+// band_cells h (tests/test_level_set.cpp): an upwind update reads only neighbours nearer the
+// interface than itself, and those lie in the band too. The default sweeps every cell.
+template <int D>
+void reinitialize(CellField<D>& phi, int n_rounds = 2, bool high_order = false,
+                  Real band_cells = std::numeric_limits<Real>::infinity());
 
 // Central-difference gradient at a cell (one-sided at the domain edge).
 template <int D> Vec<D> gradient(const CellField<D>& phi, const IVec<D>& c);

@@ -238,8 +238,19 @@ template <int D> bool LiquidSolver<D>::high_order_reinit() const {
            (params_.fluid.sigma > 0 && params_.fluid.model != FluidModel::Kinematic);
 }
 
+// The redistancing during a run sweeps a narrow band (level_set.h). Every reader of phi looks
+// within a few cells of the interface: the velocity extrapolation (extrapolation_layers, 6 by
+// default, and the upwind neighbours it compares, nearer still), the particles (band + 1, 4),
+// the velocity advection's near-liquid test (3), the jump control and surface tension (2 to 3);
+// beyond that only the sign counts. The band is the deepest of them and 2 cells more (8 by
+// default), where phi is the distance the whole-grid sweep gives. The first redistancing
+// (set_liquid) sweeps everything: it is done once.
+template <int D> Real LiquidSolver<D>::reinit_band_cells() const {
+    return std::max<Real>(Real(extrapolation_layers()), params_.particles.band + 1) + 2;
+}
+
 template <int D> void LiquidSolver<D>::reinitialize() {
-    aq::reinitialize(phi_, 2, high_order_reinit());
+    aq::reinitialize(phi_, 2, high_order_reinit(), reinit_band_cells());
     if (!params_.particles.enabled) return;
     // Reinitialization moves the interface a little; the particles put it back and their radii
     // follow the new distances (Enright et al. 2002 §3.3).
@@ -342,10 +353,7 @@ template <int D> void LiquidSolver<D>::project(Real dt, const CellField<D>* Jp, 
 
 template <int D> void LiquidSolver<D>::extrapolate_velocity() {
     auto valid = liquid_faces(phi_);
-    // The next step's RK2 back-trace reaches cfl cells into the air and samples 2 more around
-    // its foot, so the band must be at least that deep whatever the parameter says.
-    const int layers = std::max(params_.level_set.extrapolation_layers, int(std::ceil(params_.cfl)) + 3);
-    extrapolate_faces<D>(u_, phi_, valid, layers);
+    extrapolate_faces<D>(u_, phi_, valid, extrapolation_layers());
     // Faces beyond the extrapolated band keep stale values; zero them so they cannot blow up.
     for (int a = 0; a < D; ++a) {
         const std::vector<char>& va = valid[a];
@@ -354,6 +362,12 @@ template <int D> void LiquidSolver<D>::extrapolate_velocity() {
         for (Index i = 0; i < Index(ua.size()); ++i)
             if (!va[size_t(i)]) ua[size_t(i)] = 0;
     }
+}
+
+// The next step's RK2 back-trace reaches cfl cells into the air and samples 2 more around its
+// foot, so the band must be at least that deep whatever the parameter says.
+template <int D> int LiquidSolver<D>::extrapolation_layers() const {
+    return std::max(params_.level_set.extrapolation_layers, int(std::ceil(params_.cfl)) + 3);
 }
 
 template <int D> void LiquidSolver<D>::enforce_walls() {

@@ -80,6 +80,8 @@ private:
     bool jump_control_active() const;  // a control acts and it is the jump method
     void project(Real dt, const CellField<D>* J, StepMetrics& m);
     void extrapolate_velocity();
+    int extrapolation_layers() const;  // cells of velocity extrapolated into the air
+    Real reinit_band_cells() const;    // the narrow band of the redistancing during a run
     void enforce_walls();
     void prescribe_kinematic_velocity(Real t);
     // air: the step's pockets when it found them already (bubble mode), else nullptr.

@@ -41,6 +41,50 @@ TEST_CASE_TEMPLATE("reinitialization keeps a circle/sphere in place with unit gr
     }
 }
 
+TEST_CASE_TEMPLATE("a narrow-band reinitialization gives the whole-grid distances bit for bit within the band", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
+    constexpr int D = DimT::value;
+    const int n = D == 2 ? 96 : 48;
+    const GridShape<D> g = test::unit_grid<D>(n);
+    const Vec<D> c1 = test::off_center<D>(0.34, 0.40, 0.45), c2 = test::off_center<D>(0.70, 0.62, 0.55);
+    const Real r1 = 0.22, r2 = 0.12;
+    // Two balls (a concave neck between them, a medial axis in each) under a function that is far
+    // from a distance: near the interface it is about 1.3 and 0.7 times the distance, so the old
+    // values do not tell which cells lie within the band (a band chosen by |phi| would miss some).
+    CellField<D> phi0(g);
+    for_each_cell(g, [&](const IVec<D>& q, Index i) {
+        const Vec<D> x = g.cell_center(q);
+        phi0[i] = std::min(3 * ((x - c1).squaredNorm() - r1 * r1), 3 * ((x - c2).squaredNorm() - r2 * r2));
+    });
+    for (const bool high_order : {false, true}) {
+        for (const Real band : {4.0, 8.0}) {
+            CellField<D> full = phi0, narrow = phi0;
+            reinitialize(full, 2, high_order);
+            reinitialize(narrow, 2, high_order, band);
+            Index inside = 0, same = 0, clamped_ok = 0, beyond = 0;
+            Real worst = 0;
+            for (Index i = 0; i < g.n_cells(); ++i) {
+                CHECK((narrow[i] < 0) == (phi0[i] < 0));  // the sign is kept everywhere
+                worst = std::max(worst, std::abs(narrow[i]));
+                if (std::abs(full[i]) < (band - 1) * g.h) {
+                    ++inside;
+                    same += narrow[i] == full[i];
+                } else if (std::abs(narrow[i]) == std::min(std::abs(full[i]), band * g.h) || std::abs(narrow[i]) == band * g.h) {
+                    ++clamped_ok;
+                }
+                beyond += std::abs(narrow[i]) == band * g.h;
+            }
+            MESSAGE("D=" << D << " high_order=" << high_order << " band " << band << ": " << same << " of " << inside
+                         << " cells below (band - 1) h identical, " << beyond << " at +-band h, " << clamped_ok << " of "
+                         << g.n_cells() - inside << " others at min(full, band h) or band h");
+            CHECK(inside > 0);
+            CHECK(same == inside);
+            CHECK(beyond > 0);
+            CHECK(clamped_ok == g.n_cells() - inside);
+            CHECK(worst == doctest::Approx(band * g.h).epsilon(1e-12));
+        }
+    }
+}
+
 TEST_CASE_TEMPLATE("the closest-point interpolant is exact for cubics, with its gradient", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
     constexpr int D = DimT::value;
     const GridShape<D> g = test::unit_grid<D>(16);

@@ -22,12 +22,15 @@ struct DropReport {
     Real max_dev = 0;      // m, largest | |x - centroid| - radius | over the crossings at the end
 };
 
-template <int D> Real mean_pressure(const LiquidSolver<D>& s, bool inside, Real R) {
+// The mean pressure over the cells nearer the drop's centre c than R / 2 (inside) or farther than
+// 3R / 2 (outside). By geometry, not by phi: the run's redistancing clamps phi to a narrow band
+// (8 cells) around the interface, and R / 2 is 8 cells here.
+template <int D> Real mean_pressure(const LiquidSolver<D>& s, bool inside, const Vec<D>& c, Real R) {
     Real sum = 0;
     Index n = 0;
     for (Index i = 0; i < s.grid().n_cells(); ++i) {
-        const Real p = s.phi()[i];
-        if (inside ? p < -0.5 * R : p > 0.5 * R) { sum += s.pressure()[i]; ++n; }
+        const Real r = (s.grid().cell_center(s.grid().coord(i)) - c).norm();
+        if (inside ? r < 0.5 * R : r > 1.5 * R) { sum += s.pressure()[i]; ++n; }
     }
     return n ? sum / Real(n) : 0;
 }
@@ -51,11 +54,11 @@ template <int D> DropReport static_drop(FluidModel model, GfmVariant gfm, Real s
     DropReport r;
     while (solver.time() < seconds - 1e-12) {
         const StepMetrics m = solver.step(std::min(solver.max_dt(), seconds - solver.time()));
-        if (m.step == 1) r.jump_first = mean_pressure(solver, true, R) - mean_pressure(solver, false, R);
+        if (m.step == 1) r.jump_first = mean_pressure(solver, true, c, R) - mean_pressure(solver, false, c, R);
         r.max_speed = std::max(r.max_speed, m.max_speed);
         r.final_speed = m.max_speed;
     }
-    r.jump_final = mean_pressure(solver, true, R) - mean_pressure(solver, false, R);
+    r.jump_final = mean_pressure(solver, true, c, R) - mean_pressure(solver, false, c, R);
     const Real V = liquid_volume(solver.phi());
     r.radius = D == 2 ? std::sqrt(V / pi) : std::cbrt(3 * V / (4 * pi));
     const std::vector<Crossing<D>> xs = interface_crossings(solver.phi());
