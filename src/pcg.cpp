@@ -128,8 +128,9 @@ template <int D> SolveResult PcgSolver<D>::solve(const PoissonSystem<D>& A, std:
     const std::vector<Real>& b = A.rhs();
     const size_t n = b.size();
     x.resize(n, 0);
-    for (size_t i = 0; i < n; ++i)
-        if (!A.unknown()[i]) x[i] = 0;
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < Index(n); ++i)
+        if (!A.unknown()[size_t(i)]) x[size_t(i)] = 0;
     A.project_null_space(x);
     SolveResult res;
     const Real b_norm = max_abs(b);
@@ -141,7 +142,8 @@ template <int D> SolveResult PcgSolver<D>::solve(const PoissonSystem<D>& A, std:
     for (std::vector<Real>* v : {&r_, &z_, &s_, &q_})
         if (v->size() != n) assign_large(*v, n, Real(0));  // huge pages for the 3D vectors
     A.apply(x, q_);
-    for (size_t i = 0; i < n; ++i) r_[i] = b[i] - q_[i];
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < Index(n); ++i) r_[size_t(i)] = b[size_t(i)] - q_[size_t(i)];
     A.project_null_space(r_);
     res.residual = max_abs(r_) / b_norm;
     if (res.residual <= tol) { res.converged = true; return res; }
