@@ -88,26 +88,63 @@ template <int D, class F> void for_each_run(const IVec<D>& r, F&& f) {
 
 }  // namespace
 
+namespace {
+
+// The cells whose clamped cubic sample after a back-trace of dt is their own value, exactly:
+// those whose box of radius R holds that one finite value, R covering the 4^D stencil around
+// any departure point (the trace moves at most dt max|u| along each axis). Such a sample is
+// clamped to the range of 2^D equal values, which is that value. phi is constant far from the
+// interface, where the redistancing's narrow band clamps it (level_set.h): there this skips the
+// trace and gives the same bits. Empty when nothing can be skipped (a non-finite velocity).
+template <int D> std::vector<char> must_trace(const CellField<D>& q, const FaceField<D>& u, Real dt) {
+    const GridShape<D>& g = q.shape;
+    const Real reach = std::abs(dt) * max_face_speed(u) / g.h;  // cells, along each axis
+    if (!(reach < 1e6)) return {};  // NaN too: a velocity that is not finite
+    const int radius = int(std::ceil(reach * (1 + 1e-9) + 1e-9)) + 2;
+    // Cells that differ from a neighbour (or are not finite), grown by the radius.
+    std::vector<char> differs(size_t(g.n_cells()), 0);
+    for_each_cell(g, [&](const IVec<D>& c, Index i) {
+        const Real v = q[i];
+        bool d = !std::isfinite(v);
+        for (int a = 0; a < D && !d; ++a) {
+            const Index st = GridShape<D>::stride(g.res, a);
+            d = (c[a] > 0 && q[i - st] != v) || (c[a] + 1 < g.res[a] && q[i + st] != v);
+        }
+        differs[size_t(i)] = d;
+    });
+    return dilate_box<D>(g.res, differs, radius);
+}
+
+}  // namespace
+
 template <int D> void advect_scalar(const CellField<D>& q, const FaceField<D>& u, Real dt, bool cubic, CellField<D>& q_new) {
     const GridShape<D>& g = q.shape;
     q_new.shape = g;
     q_new.data.resize(q.data.size());
+    const std::vector<char> trace = cubic ? must_trace(q, u, dt) : std::vector<char>{};
     // trace_back_from's midpoint rule, a run at a time (for_each_run).
     for_each_run<D>(g.res, [&](IVec<D> c, Index i0, int m) {
         Vec<D> x[k_run], mid[k_run], v[k_run];
-        std::fill_n(mid, k_run, Vec<D>::Zero());  // all set below; GCC cannot tell through the call
+        std::fill_n(mid, k_run, Vec<D>::Zero());  // the first n are set below; GCC cannot tell
+        Index cell[k_run];
+        int n = 0;
         const int x_first = c[0];
         for (int k = 0; k < m; ++k) {
+            if (!trace.empty() && !trace[size_t(i0 + k)]) {
+                q_new[i0 + k] = q[i0 + k];  // what the clamped sample gives (must_trace)
+                continue;
+            }
             c[0] = x_first + k;
-            x[k] = g.cell_center(c);
-            mid[k] = x[k] - 0.5 * dt * velocity_at_cell(u, c);
+            x[n] = g.cell_center(c);
+            mid[n] = x[n] - 0.5 * dt * velocity_at_cell(u, c);
+            cell[n++] = i0 + k;
         }
-        sample_velocities(u, mid, v, m);
-        for (int k = 0; k < m; ++k) x[k] = x[k] - dt * v[k];  // the departure points
+        sample_velocities(u, mid, v, n);
+        for (int k = 0; k < n; ++k) x[k] = x[k] - dt * v[k];  // the departure points
         if (cubic)
-            for (int k = 0; k < m; ++k) q_new[i0 + k] = sample_cubic(q, x[k]);
+            for (int k = 0; k < n; ++k) q_new[cell[k]] = sample_cubic(q, x[k]);
         else
-            sample_cells(q, x, q_new.data.data() + i0, m);
+            sample_cells(q, x, q_new.data.data() + i0, m);  // every cell traced: n == m
     });
 }
 

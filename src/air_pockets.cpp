@@ -62,22 +62,6 @@ std::vector<char> enclosed_air(const CellField<D>& phi, const std::array<WallTyp
     return pocket;
 }
 
-template <int D> std::vector<char> dilate(const GridShape<D>& grid, const std::vector<char>& mask, int radius) {
-    // One pass per axis of a 1D max filter: separable, so the box costs D passes, not (2r+1)^D.
-    std::vector<char> cur = mask, next(mask.size());
-    for (int a = 0; a < D; ++a) {
-        const Index stride = GridShape<D>::stride(grid.res, a);
-        for_each_cell(grid, [&](const IVec<D>& c, Index i) {
-            char v = 0;
-            const int lo = std::max(-radius, -c[a]), hi = std::min(radius, grid.res[a] - 1 - c[a]);
-            for (int o = lo; o <= hi && !v; ++o) v = cur[size_t(i + o * stride)];
-            next[size_t(i)] = v;
-        });
-        std::swap(cur, next);
-    }
-    return cur;
-}
-
 template <int D> CellField<D> pocket_field(const CellField<D>& phi, const std::vector<char>& pockets) {
     CellField<D> out(phi.shape);
     for (Index i = 0; i < phi.shape.n_cells(); ++i)
@@ -89,7 +73,5 @@ template CellField<2> pocket_field<2>(const CellField<2>&, const std::vector<cha
 template CellField<3> pocket_field<3>(const CellField<3>&, const std::vector<char>&);
 template std::vector<char> enclosed_air<2>(const CellField<2>&, const std::array<WallType, 2>&, const Vec<2>&);
 template std::vector<char> enclosed_air<3>(const CellField<3>&, const std::array<WallType, 3>&, const Vec<3>&);
-template std::vector<char> dilate<2>(const GridShape<2>&, const std::vector<char>&, int);
-template std::vector<char> dilate<3>(const GridShape<3>&, const std::vector<char>&, int);
 
 }  // namespace aq

@@ -18,7 +18,4 @@ std::vector<char> enclosed_air(const CellField<D>& phi, const std::array<WallTyp
 // liquid (positive there), +h in every other air cell. Its volume and IoU are the bubbles'.
 template <int D> CellField<D> pocket_field(const CellField<D>& phi, const std::vector<char>& pockets);
 
-// The cells within `radius` cells (Chebyshev) of a marked cell, the marked ones included.
-template <int D> std::vector<char> dilate(const GridShape<D>& grid, const std::vector<char>& mask, int radius);
-
 }  // namespace aq

@@ -133,4 +133,11 @@ inline void face_cells(const IVec<D>& res, int a, const IVec<D>& c, Index& lo, I
     has_hi = c[a] < res[a];
 }
 
+// Largest |u| over the faces; NaN if any face is not finite (std::max would silently drop it).
+template <int D> Real max_face_speed(const FaceField<D>& u);
+
+// The cells within `radius` cells (Chebyshev) of a marked cell of a grid of resolution res, the
+// marked ones included (mask: one char a cell, flat index).
+template <int D> std::vector<char> dilate_box(const IVec<D>& res, const std::vector<char>& mask, int radius);
+
 }  // namespace aq

@@ -272,46 +272,6 @@ void sweep_distance(std::vector<Real>& d, const std::vector<char>& fixed, const 
     }
 }
 
-// The cells within box (Chebyshev) distance r of a marked cell, axis by axis: along each line
-// of the axis a forward and a backward scan find every cell's distance to the nearest marked
-// cell on the line. Each pass is over contiguous memory (the lines of an axis above x are taken
-// a row of x at a time), where a max filter costs 2r + 1 reads a cell and axis.
-template <int D> std::vector<char> dilate_box(const std::vector<char>& mask, const IVec<D>& res, int r) {
-    std::vector<char> cur(mask), out(mask.size());
-    Index stride = 1;
-    for (int a = 0; a < D; ++a) {
-        const int m = res[a];
-        const Index inner = stride, outer = Index(mask.size()) / (stride * m);  // cells below axis a, blocks above it
-        constexpr Index k_chunk = 512;
-        const Index chunks = (inner + k_chunk - 1) / k_chunk;
-#pragma omp parallel for schedule(static)
-        for (Index task = 0; task < outer * chunks; ++task) {
-            const Index o = task / chunks, j0 = (task % chunks) * k_chunk, j1 = std::min(inner, j0 + k_chunk);
-            const Index base = o * inner * m;
-            thread_local std::vector<int> last;
-            last.assign(size_t(j1 - j0), std::numeric_limits<int>::min() / 2);
-            for (int k = 0; k < m; ++k) {
-                const Index row = base + Index(k) * inner;
-                for (Index j = j0; j < j1; ++j) {
-                    if (cur[size_t(row + j)]) last[size_t(j - j0)] = k;
-                    out[size_t(row + j)] = k - last[size_t(j - j0)] <= r;
-                }
-            }
-            last.assign(size_t(j1 - j0), std::numeric_limits<int>::max() / 2);
-            for (int k = m - 1; k >= 0; --k) {
-                const Index row = base + Index(k) * inner;
-                for (Index j = j0; j < j1; ++j) {
-                    if (cur[size_t(row + j)]) last[size_t(j - j0)] = k;
-                    out[size_t(row + j)] = out[size_t(row + j)] || last[size_t(j - j0)] - k <= r;
-                }
-            }
-        }
-        cur.swap(out);
-        stride *= m;
-    }
-    return cur;
-}
-
 }  // namespace
 
 template <int D> void reinitialize_in_box(CellField<D>& phi, int n_rounds, bool high_order, Real narrow_band) {
@@ -331,14 +291,14 @@ template <int D> void reinitialize_in_box(CellField<D>& phi, int n_rounds, bool 
     // that value as the surface comes nearer, where the air's velocity is 0.)
     const Real far = narrow_band * g.h;
     std::vector<char> band_far;
-    if (far < std::numeric_limits<Real>::infinity()) band_far = dilate_box<D>(fixed, g.res, int(std::ceil(narrow_band)));
+    if (far < std::numeric_limits<Real>::infinity()) band_far = dilate_box<D>(g.res, fixed, int(std::ceil(narrow_band)));
     if (high_order) {
         // Band: the cells within band_cells (box distance) of a cell next to the interface. It
         // holds the 6^D interpolation stencil of every interface point and the 3^D curvature
         // stencil of the cells next to the interface, so the next call's interpolant and the
         // curvature read only closest-point distances.
         constexpr int band_cells = 3;
-        const std::vector<char> band = dilate_box<D>(fixed, g.res, band_cells);
+        const std::vector<char> band = dilate_box<D>(g.res, fixed, band_cells);
         const Real r_max = (band_cells + 1.5) * std::sqrt(Real(D)) * g.h;
         const std::vector<char> rough = rough_cells(phi, band);  // only read within the band
         // Cells are independent: each reads only the input phi.

@@ -22,17 +22,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 Real ms_since(Clock::time_point t0) { return std::chrono::duration<Real, std::milli>(Clock::now() - t0).count(); }
 
-// Largest |u| over the faces; NaN if any face is not finite (std::max would silently drop it).
-template <int D> Real max_face_speed(const FaceField<D>& u) {
-    Real m = 0;
-    for (int a = 0; a < D; ++a)
-        for (Real v : u.u[a]) {
-            if (!std::isfinite(v)) return std::numeric_limits<Real>::quiet_NaN();
-            m = std::max(m, std::abs(v));
-        }
-    return m;
-}
-
 }  // namespace
 
 template <int D>
@@ -295,7 +284,7 @@ template <int D> void LiquidSolver<D>::control_jump(CellField<D>& J, const std::
 }
 
 template <int D> std::vector<char> LiquidSolver<D>::jump_band(const std::vector<char>& air) const {
-    std::vector<char> band = dilate(grid_, air, 2);
+    std::vector<char> band = dilate_box<D>(grid_.res, air, 2);
     for (size_t i = 0; i < band.size(); ++i) band[i] = band[i] && (air[i] || phi_.data[i] < 0);
     return band;
 }

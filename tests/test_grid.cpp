@@ -38,3 +38,34 @@ TEST_CASE_TEMPLATE("MAC grid sizes, origins and flat indexing", DimT, std::integ
     CHECK(coords_ok);
     CHECK(std::all_of(hits.begin(), hits.end(), [](int k) { return k == 1; }));
 }
+
+TEST_CASE_TEMPLATE("dilate_box marks exactly the cells within the Chebyshev radius of a marked cell", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
+    constexpr int D = DimT::value;
+    IVec<D> res;
+    for (int a = 0; a < D; ++a) res[a] = (D == 2 ? 37 : 13) + 3 * a;  // uneven sides, one longer than a chunk in 2D
+    if (D == 2) res[0] = 600;
+    const GridShape<D> g(res, 1.0);
+    std::vector<char> mask(size_t(g.n_cells()), 0);
+    unsigned state = 12345;
+    for (char& m : mask) {
+        state = state * 1103515245u + 12345u;
+        m = (state >> 16) % 97 == 0;  // about 1 % marked
+    }
+    std::vector<IVec<D>> marked;  // (serial loops: for_each_cell runs in parallel)
+    for (Index i = 0; i < g.n_cells(); ++i)
+        if (mask[size_t(i)]) marked.push_back(g.coord(i));
+    for (int r : {0, 1, 3, 8}) {
+        const std::vector<char> got = dilate_box<D>(res, mask, r);
+        Index wrong = 0, on = 0;
+        for (Index i = 0; i < g.n_cells(); ++i) {
+            const IVec<D> c = g.coord(i);
+            bool want = false;
+            for (const IVec<D>& m : marked) want = want || (c - m).cwiseAbs().maxCoeff() <= r;
+            wrong += (got[size_t(i)] != 0) != want;
+            on += want;
+        }
+        MESSAGE("D=" << D << " radius " << r << ": " << on << " cells within it, " << wrong << " wrong");
+        CHECK(on > 0);
+        CHECK(wrong == 0);
+    }
+}
