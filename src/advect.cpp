@@ -86,10 +86,6 @@ template <int D, class F> void for_each_run(const IVec<D>& r, F&& f) {
     }
 }
 
-}  // namespace
-
-namespace {
-
 // The cells whose clamped cubic sample after a back-trace of dt is their own value, exactly:
 // those whose box of radius R holds that one finite value, R covering the 4^D stencil around
 // any departure point (the trace moves at most dt max|u| along each axis). Such a sample is
