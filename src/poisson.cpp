@@ -2,6 +2,7 @@
 #include "poisson.h"
 
 #include "big_array.h"
+#include "ordered_sum.h"
 #include "stencil_row.h"
 
 #include <algorithm>
@@ -24,6 +25,7 @@ template <int D> void PoissonSystem<D>::reset(const GridShape<D>& grid) {
     assign_large(unknown_, nc, char(0));
     assign_large(component_, nc, -1);
     singular_.clear();
+    whole_grid_singular_ = false;
     theta_clamps_ = 0;
 }
 
@@ -201,6 +203,31 @@ template <int D> void PoissonSystem<D>::finish(const FaceField<D>& u_star, Real 
     project_null_space(b_);  // a pure-Neumann component's right-hand side must sum to zero
 }
 
+// Every cell an unknown and every coupling inside the grid nonzero (the two-phase model, a closed
+// box full of liquid): the cells are one component, which the union-find below would find by a
+// serial pass over the grid.
+template <int D> bool PoissonSystem<D>::one_connected_component() const {
+    const GridShape<D>& g = grid_;
+    const int nx = g.res[0];
+    const Index rows = g.n_cells() / nx;
+    bool all = true;
+#pragma omp parallel for reduction(&& : all) schedule(static)
+    for (Index row = 0; row < rows; ++row) {
+        IVec<D> c = IVec<D>::Zero();
+        Index rest = row;
+        for (int a = 1; a < D; ++a) { c[a] = int(rest % g.res[a]); rest /= g.res[a]; }
+        const Index base = row * nx;
+        bool ok = true;
+        for (int x = 0; x < nx; ++x) ok = ok && unknown_[size_t(base + x)];
+        for (int x = 0; x + 1 < nx; ++x) ok = ok && up_[0][size_t(base + x)] != 0;
+        for (int a = 1; a < D; ++a)
+            if (c[a] + 1 < g.res[a])
+                for (int x = 0; x < nx; ++x) ok = ok && up_[size_t(a)][size_t(base + x)] != 0;
+        all = all && ok;
+    }
+    return all;
+}
+
 template <int D> void PoissonSystem<D>::find_null_spaces() {
     // A component of unknowns is singular when no face ties it to a known pressure, i.e. its
     // diagonal equals the sum of its couplings everywhere. Components by union-find over the
@@ -208,6 +235,34 @@ template <int D> void PoissonSystem<D>::find_null_spaces() {
     // (a breadth-first search spent a division per cell on them: 50 ms at 128^3).
     const GridShape<D>& g = grid_;
     const Index n = g.n_cells();
+    if (one_connected_component()) {
+        // The same answer as the union-find's: singular (every cell in one list, in order) unless
+        // some cell's diagonal exceeds its couplings.
+        std::array<Index, D> stride{};
+        for (int a = 0; a < D; ++a) stride[size_t(a)] = a == 0 ? 1 : stride[size_t(a - 1)] * g.res[a - 1];
+        bool tied = false;
+#pragma omp parallel for reduction(|| : tied) schedule(static)
+        for (Index i = 0; i < n; ++i) {
+            Real off = 0;
+            Index rest = i;
+            for (int a = 0; a < D; ++a) {
+                const int ca = int(rest % g.res[a]);
+                rest /= g.res[a];
+                off -= up_[size_t(a)][size_t(i)];
+                if (ca > 0) off -= up_[size_t(a)][size_t(i - stride[size_t(a)])];
+            }
+            tied = tied || diag_[size_t(i)] > off * (1 + 1e-12);
+        }
+        if (tied) return;
+        singular_.assign(1, std::vector<Index>(size_t(n)));
+#pragma omp parallel for schedule(static)
+        for (Index i = 0; i < n; ++i) {
+            singular_[0][size_t(i)] = i;
+            component_[size_t(i)] = 0;
+        }
+        whole_grid_singular_ = true;
+        return;
+    }
     std::vector<Index>& parent = uf_parent_;  // scratch kept between assemblies (page faults)
     parent.resize(size_t(n));
     for (Index i = 0; i < n; ++i) parent[size_t(i)] = i;
@@ -268,6 +323,13 @@ template <int D> void PoissonSystem<D>::find_null_spaces() {
 }
 
 template <int D> void PoissonSystem<D>::project_null_space(std::vector<Real>& x) const {
+    if (whole_grid_singular_) {  // the same, over contiguous cells, in parallel (ordered_sum.h)
+        const Index n = Index(x.size());
+        const Real mean = ordered_sums<1>(n, [&](Index i, std::array<Real, 1>& s) { s[0] += x[size_t(i)]; })[0] / Real(n);
+#pragma omp parallel for schedule(static)
+        for (Index i = 0; i < n; ++i) x[size_t(i)] -= mean;
+        return;
+    }
     for (const std::vector<Index>& cells : singular_) {
         Real mean = 0;
         for (Index i : cells) mean += x[size_t(i)];

@@ -210,3 +210,45 @@ TEST_CASE_TEMPLATE("the hierarchy reused for another pattern gives what a fresh 
     MESSAGE("D=" << D << ": reused against fresh " << diff << " of " << scale);
     CHECK(diff == 0);  // the same operations on the same numbers
 }
+
+TEST_CASE_TEMPLATE("the pure-Neumann components: the whole closed box as one, none once a side is open", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
+    constexpr int D = DimT::value;
+    const int n = D == 2 ? 48 : 16;
+    for (const Case kind : {Case::TwoPhase, Case::Bubbles, Case::FullBox, Case::FreeSurface}) {
+        PoissonSystem<D> A;
+        assemble<D>(kind, n, A);
+        const auto& comps = A.singular_components();
+        const Index cells = A.grid().n_cells();
+        if (kind == Case::FreeSurface) {  // the liquid meets the air at p = 0 (the union-find's path)
+            CHECK(comps.empty());
+            continue;
+        }
+        // Every cell an unknown, every coupling nonzero, closed sides: one component, every cell in order.
+        REQUIRE(comps.size() == 1);
+        REQUIRE(Index(comps[0].size()) == cells);
+        Index in_order = 0, labelled = 0;
+        for (Index i = 0; i < cells; ++i) {
+            in_order += comps[0][size_t(i)] == i;
+            labelled += A.null_component()[size_t(i)] == 0;
+        }
+        CHECK(in_order == cells);
+        CHECK(labelled == cells);
+        // Its projection leaves a zero mean, and an already projected vector as it was.
+        std::vector<Real> x(static_cast<size_t>(cells));
+        for (Index i = 0; i < cells; ++i) x[size_t(i)] = std::sin(0.37 * Real(i)) + 2;
+        A.project_null_space(x);
+        Real sum = 0;
+        for (Real v : x) sum += v;
+        CHECK(std::abs(sum) < 1e-10 * Real(cells));
+        // An open side ties the two-phase box to p = 0 there: no component is singular.
+        if (kind == Case::TwoPhase) {
+            const GridShape<D> g = test::unit_grid<D>(n);
+            std::array<WallType, D> walls{};
+            walls[size_t(D - 1)] = WallType::Open;
+            PoissonSystem<D> B;
+            B.assemble_two_phase(shapes_sdf_field<D>(g, {pool<D>(0.53)}), nullptr, test::swirl(g), 0.01, 1000, 1,
+                                 GfmVariant::Variable, nullptr, walls);
+            CHECK(B.singular_components().empty());
+        }
+    }
+}
