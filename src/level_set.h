@@ -24,7 +24,7 @@ namespace aq {
 // within band_cells (box distance) of a cell next to a sign change are swept, and phi beyond
 // them is set to +-band_cells h, so a call costs the band's share of the grid instead of all of
 // it. Within the band the distances are those of the whole-grid sweep, bit for bit below
-// band_cells h (tests/test_level_set.cpp): an upwind update reads only neighbours nearer the
+// (band_cells - 1) h (tests/test_level_set.cpp): an upwind update reads only neighbours nearer the
 // interface than itself, and those lie in the band too. The default sweeps every cell.
 template <int D>
 void reinitialize(CellField<D>& phi, int n_rounds = 2, bool high_order = false,

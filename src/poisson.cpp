@@ -25,7 +25,6 @@ template <int D> void PoissonSystem<D>::reset(const GridShape<D>& grid) {
     assign_large(unknown_, nc, char(0));
     assign_large(component_, nc, -1);
     singular_.clear();
-    whole_grid_singular_ = false;
     theta_clamps_ = 0;
 }
 
@@ -260,7 +259,6 @@ template <int D> void PoissonSystem<D>::find_null_spaces() {
             singular_[0][size_t(i)] = i;
             component_[size_t(i)] = 0;
         }
-        whole_grid_singular_ = true;
         return;
     }
     std::vector<Index>& parent = uf_parent_;  // scratch kept between assemblies (page faults)
@@ -323,7 +321,9 @@ template <int D> void PoissonSystem<D>::find_null_spaces() {
 }
 
 template <int D> void PoissonSystem<D>::project_null_space(std::vector<Real>& x) const {
-    if (whole_grid_singular_) {  // the same, over contiguous cells, in parallel (ordered_sum.h)
+    // One component of every cell (its list is then 0 .. n - 1): the same, over contiguous cells,
+    // in parallel (ordered_sum.h).
+    if (singular_.size() == 1 && singular_[0].size() == x.size()) {
         const Index n = Index(x.size());
         const Real mean = ordered_sums<1>(n, [&](Index i, std::array<Real, 1>& s) { s[0] += x[size_t(i)]; })[0] / Real(n);
 #pragma omp parallel for schedule(static)

@@ -75,7 +75,6 @@ private:
     std::vector<std::pair<int, int>> span_;                // per row along x: the range holding its unknowns
     std::vector<int> component_;                           // per cell: index into singular_, or -1
     std::vector<std::vector<Index>> singular_;             // cells of each pure-Neumann component
-    bool whole_grid_singular_ = false;                     // singular_ is one component: every cell, in order
     // Scratch of finish() and find_null_spaces(), kept so that a step allocates nothing large.
     std::vector<Real> scale_;
     std::vector<Index> uf_parent_;

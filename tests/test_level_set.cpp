@@ -68,14 +68,14 @@ TEST_CASE_TEMPLATE("a narrow-band reinitialization gives the whole-grid distance
                 if (std::abs(full[i]) < (band - 1) * g.h) {
                     ++inside;
                     same += narrow[i] == full[i];
-                } else if (std::abs(narrow[i]) == std::min(std::abs(full[i]), band * g.h) || std::abs(narrow[i]) == band * g.h) {
+                } else if (std::abs(narrow[i]) == std::abs(full[i]) || std::abs(narrow[i]) == band * g.h) {
                     ++clamped_ok;
                 }
                 beyond += std::abs(narrow[i]) == band * g.h;
             }
             MESSAGE("D=" << D << " high_order=" << high_order << " band " << band << ": " << same << " of " << inside
                          << " cells below (band - 1) h identical, " << beyond << " at +-band h, " << clamped_ok << " of "
-                         << g.n_cells() - inside << " others at min(full, band h) or band h");
+                         << g.n_cells() - inside << " others at |full| or band h");
             CHECK(inside > 0);
             CHECK(same == inside);
             CHECK(beyond > 0);

@@ -233,7 +233,7 @@ TEST_CASE_TEMPLATE("the pure-Neumann components: the whole closed box as one, no
         }
         CHECK(in_order == cells);
         CHECK(labelled == cells);
-        // Its projection leaves a zero mean, and an already projected vector as it was.
+        // Its projection leaves a zero mean.
         std::vector<Real> x(static_cast<size_t>(cells));
         for (Index i = 0; i < cells; ++i) x[size_t(i)] = std::sin(0.37 * Real(i)) + 2;
         A.project_null_space(x);
