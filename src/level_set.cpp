@@ -475,13 +475,13 @@ template <int D> Overlap overlap(const CellField<D>& phi, const CellField<D>* ph
     const Real cell = g.cell_volume();
     // The volumes of phi < 0, of phiT < 0 and of both.
     const std::array<Real, 3> vol = ordered_sums<3>(g.n_cells(), [&](Index i, std::array<Real, 3>& v) {
-        const IVec<D> c = g.coord(i);
         const Real pa = phi[i], pb = phi_target ? (*phi_target)[i] : std::numeric_limits<Real>::infinity();
         if (std::abs(pa) >= near && std::abs(pb) >= near) {
             const bool ia = pa < 0, ib = pb < 0;
             v[0] += ia * cell; v[1] += ib * cell; v[2] += (ia && ib) * cell;
             return;
         }
+        const IVec<D> c = g.coord(i);  // only the cells near an interface need it (a division per axis)
         const Vec<D> lo = g.cell_center(c).array() - 0.5 * g.h;
         // A field whose 3^D cells around c (the corners of every sample's interpolation) are all
         // of one sign has that sign at every sample: a combination with non-negative weights of

@@ -67,22 +67,6 @@ template <int D, class F> void for_each_row(const IVec<D>& res, bool solo, F&& f
     });
 }
 
-// grid.h's for_each_point (slabs along the slowest axis, an odometer within), shared among the team.
-template <int D, class F> void for_each_point_team(const IVec<D>& r, bool solo, F&& f) {
-    const Index n_slab = GridShape<D>::count(r) / r[D - 1];
-    team_for(r[D - 1], solo, [&](Index k) {
-        IVec<D> c = IVec<D>::Zero();
-        c[D - 1] = int(k);
-        for (Index j = 0; j < n_slab; ++j) {
-            f(c, k * n_slab + j);
-            for (int a = 0; a < D - 1; ++a) {
-                if (++c[a] < r[a]) break;
-                c[a] = 0;
-            }
-        }
-    });
-}
-
 }  // namespace
 
 template <int D> MultigridPreconditioner<D>::MultigridPreconditioner(const MultigridOptions& options) : opt_(options) {}
@@ -387,54 +371,80 @@ template <int D> void MultigridPreconditioner<D>::interpolation_weights(Level& L
     });
 }
 
+namespace {
+
+// Where a fine row's cells interpolate from (prolong_add) and restrict to (restrict_to): the 2^(D-1)
+// coarse rows of the corners along the other axes (own block or far block along each; the far one
+// clamped to the own one at a side), as flat indices of their first cell, corner k's row at
+// rows[k >> 1] with bit a - 1 of k >> 1 telling far along axis a. The cells of the row add the
+// coarse index along x.
+template <int D> struct CoarseRows {
+    std::array<Index, (1 << (D - 1))> rows{};
+    CoarseRows(const IVec<D>& q, const IVec<D>& cres, const std::array<Index, D>& cstride) {
+        for (int k = 0; k < (1 << (D - 1)); ++k) {
+            Index I = 0;
+            for (int a = 1; a < D; ++a) {
+                const int own = q[a] / 2;
+                int nb = own + ((q[a] & 1) ? 1 : -1);
+                if (nb < 0 || nb >= cres[a]) nb = own;
+                I += Index(((k >> (a - 1)) & 1) ? nb : own) * cstride[size_t(a)];
+            }
+            rows[size_t(k)] = I;
+        }
+    }
+};
+
+// Cell i of a fine row: its own and far coarse index along x (the far one clamped at a side).
+inline std::pair<int, int> coarse_x(int i, int cnx) {
+    const int own = i / 2;
+    int nb = own + ((i & 1) ? 1 : -1);
+    if (nb < 0 || nb >= cnx) nb = own;
+    return {own, nb};
+}
+
+}  // namespace
+
 // r_c = P^T r_f, as a scatter: each active fine cell adds its residual, times the weights
 // prolong_add gives it, to the 2^D coarse cells it interpolates from. A fine cell of coarse slab
 // K (along the slowest axis) writes to slabs K - 1..K + 1, so the slabs run in three rounds
 // (K mod 3), each in parallel; every coarse cell then sums its terms in the same order whatever
-// the thread count.
+// the thread count. The fine cells go row by row, within each row's span (r is zero outside).
 template <int D> void MultigridPreconditioner<D>::restrict_to(const Level& f, const Level& c) const {
     team_zero(c.b, f.solo);
     constexpr int top = D - 1;
-    const int slabs = c.res[top];
-    const Index fine_slab = f.stride[size_t(top)];  // fine cells in one fine slab
+    const int slabs = c.res[top], nx = f.res[0];
+    const Index rows_per_slab = f.stride[size_t(top)] / nx;  // fine rows in one fine slab
+    float* cb = c.b.data();
     for (int round = 0; round < 3; ++round) {
         team_for((slabs - round + 2) / 3, f.solo, [&](Index m) {
             const int K = round + 3 * int(m);
-            for (int qz = 2 * K; qz < std::min(2 * K + 2, f.res[top]); ++qz) {
-                IVec<D> q = IVec<D>::Zero();
-                q[top] = qz;
-                for (Index j = 0; j < fine_slab; ++j) {
-                    const Index i = Index(qz) * fine_slab + j;
-                    if (j > 0)
-                        for (int a = 0; a < top; ++a) {  // odometer over the slab's axes
-                            if (++q[a] < f.res[a]) break;
-                            q[a] = 0;
-                        }
-                    const float r = f.r[size_t(i)];
-                    if (r == 0 || !f.active[size_t(i)]) continue;
-                    Index own_i = 0, step[D];
-                    float w_own[D], w_far[D];
-                    for (int a = 0; a < D; ++a) {
-                        const int own = q[a] / 2;
-                        int nb = own + ((q[a] & 1) ? 1 : -1);
-                        if (nb < 0 || nb >= c.res[a]) nb = own;
-                        own_i += Index(own) * c.stride[size_t(a)];
-                        step[a] = Index(nb - own) * c.stride[size_t(a)];
-                        w_far[a] = f.wfar[size_t(a)][size_t(i)];
-                        w_own[a] = 1 - w_far[a];
-                    }
-                    for (int k = 0; k < DimTraits<D>::n_corners; ++k) {
-                        float w = r;
-                        Index I = own_i;
+            for (int qz = 2 * K; qz < std::min(2 * K + 2, f.res[top]); ++qz)
+                for (Index rr = 0; rr < rows_per_slab; ++rr) {
+                    const Index row = Index(qz) * rows_per_slab + rr;
+                    const auto [lo, hi] = f.span[size_t(row)];
+                    if (lo >= hi) continue;
+                    IVec<D> q = IVec<D>::Zero();
+                    Index rest = row;
+                    for (int a = 1; a < D; ++a) { q[a] = int(rest % f.res[a]); rest /= f.res[a]; }
+                    const Index base = row * nx;
+                    const CoarseRows<D> cr(q, c.res, c.stride);
+                    for (int x = lo; x < hi; ++x) {
+                        const Index i = base + x;
+                        const float r = f.r[size_t(i)];
+                        if (r == 0 || !f.active[size_t(i)]) continue;
+                        const auto [own0, nb0] = coarse_x(x, c.res[0]);
+                        float w_own[D], w_far[D];
                         for (int a = 0; a < D; ++a) {
-                            const bool far = (k >> a) & 1;
-                            w *= far ? w_far[a] : w_own[a];
-                            I += far ? step[a] : 0;
+                            w_far[a] = f.wfar[size_t(a)][size_t(i)];
+                            w_own[a] = 1 - w_far[a];
                         }
-                        c.b[size_t(I)] += w;
+                        for (int k = 0; k < DimTraits<D>::n_corners; ++k) {
+                            float w = r;
+                            for (int a = 0; a < D; ++a) w *= ((k >> a) & 1) ? w_far[a] : w_own[a];
+                            cb[cr.rows[size_t(k >> 1)] + ((k & 1) ? nb0 : own0)] += w;
+                        }
                     }
                 }
-            }
         });
     }
     // Inactive coarse cells carry no unknown (prolong_add reads x = 0 there): their b stays 0.
@@ -444,30 +454,29 @@ template <int D> void MultigridPreconditioner<D>::restrict_to(const Level& f, co
 }
 
 // x_f += P x_c: each fine cell interpolates the 2^D coarse cells around it (zero where inactive),
-// 1 - w_far and w_far along each axis.
+// 1 - w_far and w_far along each axis; row by row, within each row's span (the active cells).
 template <int D> void MultigridPreconditioner<D>::prolong_add(const Level& c, const Level& f) const {
-    for_each_point_team<D>(f.res, f.solo, [&](const IVec<D>& q, Index i) {
-        if (!f.active[size_t(i)]) return;
-        IVec<D> own, nb;
-        float wf[D];
-        for (int a = 0; a < D; ++a) {
-            own[a] = q[a] / 2;
-            nb[a] = own[a] + ((q[a] & 1) ? 1 : -1);
-            if (nb[a] < 0 || nb[a] >= c.res[a]) nb[a] = own[a];
-            wf[a] = f.wfar[size_t(a)][size_t(i)];
-        }
-        float s = 0;
-        for (int k = 0; k < DimTraits<D>::n_corners; ++k) {
-            float w = 1;
-            Index I = 0;
-            for (int a = 0; a < D; ++a) {
-                const bool far = (k >> a) & 1;
-                w *= far ? wf[a] : 1 - wf[a];
-                I += Index(far ? nb[a] : own[a]) * c.stride[size_t(a)];
+    const int nx = f.res[0];
+    const float* xc = c.x.data();
+    for_each_row<D>(f.res, f.solo, [&](Index row, const IVec<D>& q) {
+        const auto [lo, hi] = f.span[size_t(row)];
+        if (lo >= hi) return;
+        const CoarseRows<D> cr(q, c.res, c.stride);
+        const Index base = row * nx;
+        for (int x = lo; x < hi; ++x) {
+            const Index i = base + x;
+            if (!f.active[size_t(i)]) continue;
+            const auto [own0, nb0] = coarse_x(x, c.res[0]);
+            float wf[D];
+            for (int a = 0; a < D; ++a) wf[a] = f.wfar[size_t(a)][size_t(i)];
+            float s = 0;
+            for (int k = 0; k < DimTraits<D>::n_corners; ++k) {
+                float w = 1;
+                for (int a = 0; a < D; ++a) w *= ((k >> a) & 1) ? wf[a] : 1 - wf[a];
+                s += w * xc[cr.rows[size_t(k >> 1)] + ((k & 1) ? nb0 : own0)];  // inactive coarse cells hold x = 0
             }
-            s += w * c.x[size_t(I)];  // inactive coarse cells hold x = 0
+            f.x[size_t(i)] += s;
         }
-        f.x[size_t(i)] += s;
     });
 }
 
