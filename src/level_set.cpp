@@ -488,13 +488,21 @@ template <int D> Overlap overlap(const CellField<D>& phi, const CellField<D>* ph
         // negative values is negative, of non-negative ones is not. Only the others are sampled.
         const int sa = neighbourhood_sign(phi, c);
         const int sb = phi_target ? neighbourhood_sign(*phi_target, c) : 1;
+        // The samples of a field that is not of one sign, as one batch (interpolate.h: the same
+        // bits as sample(), four at a time where the processor has AVX2).
+        Vec<D> x[n_samples];
+        for (int k = 0; k < n_samples; ++k) {
+            x[k] = lo;
+            int rest = k;
+            for (int a = 0; a < D; ++a) { x[k][a] += (rest % n_sub + 0.5) * g.h / n_sub; rest /= n_sub; }
+        }
+        Real va[n_samples], vb[n_samples];
+        if (sa == 0) sample_cells(phi, x, va, n_samples);
+        if (sb == 0) sample_cells(*phi_target, x, vb, n_samples);
         int na = 0, nb = 0, nab = 0;
         for (int k = 0; k < n_samples; ++k) {
-            Vec<D> x = lo;
-            int rest = k;
-            for (int a = 0; a < D; ++a) { x[a] += (rest % n_sub + 0.5) * g.h / n_sub; rest /= n_sub; }
-            const bool ia = sa != 0 ? sa < 0 : sample(phi, x) < 0;
-            const bool ib = sb != 0 ? sb < 0 : sample(*phi_target, x) < 0;
+            const bool ia = sa != 0 ? sa < 0 : va[k] < 0;
+            const bool ib = sb != 0 ? sb < 0 : vb[k] < 0;
             na += ia; nb += ib; nab += ia && ib;
         }
         v[0] += cell * na / n_samples; v[1] += cell * nb / n_samples; v[2] += cell * nab / n_samples;
