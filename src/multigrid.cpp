@@ -8,6 +8,9 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace aq {
 
@@ -164,31 +167,46 @@ template <int D> void MultigridPreconditioner<D>::coarsen(const Level& f, Level&
 // Cells next to a Dirichlet face (the diagonal exceeds the couplings) or a coefficient jump (the
 // couplings differ by more than 4x): where the coarse grid represents the error worst.
 template <int D> void MultigridPreconditioner<D>::find_boundary(Level& L) const {
-    // Rows in parallel, each listing its own cells; the rows' lists are joined in row order, so the
-    // list (and the boundary sweeps' order) is the serial one.
+    // Rows in parallel, each thread listing the cells of its contiguous share of the rows (a
+    // static schedule); the shares are joined in thread order, so the list (and the boundary
+    // sweeps' order) is the serial one.
     const int nx = L.res[0];
     const Index rows = L.n / nx;
-    std::vector<std::vector<Index>> found(static_cast<size_t>(rows));
-#pragma omp parallel for schedule(static)
-    for (Index row = 0; row < rows; ++row) {
-        const auto [lo_x, hi_x] = L.span[size_t(row)];
-        for (Index i = row * nx + lo_x; i < row * nx + hi_x; ++i) {
-            if (!L.active[size_t(i)]) continue;
-            Index rest = i;
-            float sum = 0, lo = std::numeric_limits<float>::max(), hi = 0;
-            for (int a = 0; a < D; ++a) {
-                const int ca = int(rest % L.res[a]);
-                rest /= L.res[a];
-                const Index s = L.stride[size_t(a)];
-                for (float k : {ca > 0 ? L.up[size_t(a)][size_t(i - s)] : 0.f, L.up[size_t(a)][size_t(i)]}) {
-                    if (k == 0) continue;
-                    sum -= k;
-                    lo = std::min(lo, -k);
-                    hi = std::max(hi, -k);
+    std::vector<std::vector<Index>> found;
+#pragma omp parallel
+    {
+        int n_threads = 1, me = 0;
+#ifdef _OPENMP
+        n_threads = omp_get_num_threads();
+        me = omp_get_thread_num();
+#endif
+#pragma omp single
+        found.resize(size_t(n_threads));
+        std::vector<Index>& mine = found[size_t(me)];
+#pragma omp for schedule(static)
+        for (Index row = 0; row < rows; ++row) {
+            const auto [lo_x, hi_x] = L.span[size_t(row)];
+            if (lo_x >= hi_x) continue;
+            IVec<D> c = IVec<D>::Zero();
+            Index rest = row;
+            for (int a = 1; a < D; ++a) { c[a] = int(rest % L.res[a]); rest /= L.res[a]; }
+            for (int x = lo_x; x < hi_x; ++x) {
+                const Index i = row * nx + x;
+                if (!L.active[size_t(i)]) continue;
+                c[0] = x;
+                float sum = 0, lo = std::numeric_limits<float>::max(), hi = 0;
+                for (int a = 0; a < D; ++a) {
+                    const Index st = L.stride[size_t(a)];
+                    for (float k : {c[a] > 0 ? L.up[size_t(a)][size_t(i - st)] : 0.f, L.up[size_t(a)][size_t(i)]}) {
+                        if (k == 0) continue;
+                        sum -= k;
+                        lo = std::min(lo, -k);
+                        hi = std::max(hi, -k);
+                    }
                 }
+                const float d = L.diag[size_t(i)];
+                if (d > 1.01f * sum || hi > 4 * lo) mine.push_back(i);
             }
-            const float d = L.diag[size_t(i)];
-            if (d > 1.01f * sum || hi > 4 * lo) found[size_t(row)].push_back(i);
         }
     }
     L.boundary.clear();
@@ -351,24 +369,39 @@ template <int D> void MultigridPreconditioner<D>::smooth_boundary_serial(const L
 // block is than its tie to its sibling. Air next to liquid at 1000:1 then takes its own block's
 // correction, as its pressure is nearly constant and hardly tied to the liquid's.
 template <int D> void MultigridPreconditioner<D>::interpolation_weights(Level& L) const {
-    for_each_point<D>(L.res, [&](const IVec<D>& q, Index i) {
-        for (int a = 0; a < D; ++a) {
-            float w = 0.25f;
-            if (opt_.operator_weights && L.active[size_t(i)]) {
-                const Index st = L.stride[size_t(a)];
-                const bool odd = q[a] & 1;
-                // The sibling is the other cell of the block along a; the far neighbour the one beyond.
-                const int sib = odd ? q[a] - 1 : q[a] + 1, far = odd ? q[a] + 1 : q[a] - 1;
-                auto tie = [&](int other) -> float {
-                    if (other < 0 || other >= L.res[a]) return 0.f;
-                    return -(other > q[a] ? L.up[size_t(a)][size_t(i)] : L.up[size_t(a)][size_t(i - st)]);
-                };
-                const float t_sib = tie(sib), t_far = tie(far);
-                if (t_sib > 0) w = 0.25f * std::min(1.f, t_far / t_sib);
+    // Only the active cells' weights are read (prolong_add and restrict_to skip the others): the
+    // rows' spans, in parallel.
+    const int nx = L.res[0];
+    const Index rows = L.n / nx;
+#pragma omp parallel for schedule(static)
+    for (Index row = 0; row < rows; ++row) {
+        const auto [lo_x, hi_x] = L.span[size_t(row)];
+        if (lo_x >= hi_x) continue;
+        IVec<D> q = IVec<D>::Zero();
+        Index rest = row;
+        for (int a = 1; a < D; ++a) { q[a] = int(rest % L.res[a]); rest /= L.res[a]; }
+        for (int x = lo_x; x < hi_x; ++x) {
+            const Index i = row * nx + x;
+            if (!L.active[size_t(i)]) continue;
+            q[0] = x;
+            for (int a = 0; a < D; ++a) {
+                float w = 0.25f;
+                if (opt_.operator_weights) {
+                    const Index st = L.stride[size_t(a)];
+                    const bool odd = q[a] & 1;
+                    // The sibling is the other cell of the block along a; the far neighbour the one beyond.
+                    const int sib = odd ? q[a] - 1 : q[a] + 1, far = odd ? q[a] + 1 : q[a] - 1;
+                    auto tie = [&](int other) -> float {
+                        if (other < 0 || other >= L.res[a]) return 0.f;
+                        return -(other > q[a] ? L.up[size_t(a)][size_t(i)] : L.up[size_t(a)][size_t(i - st)]);
+                    };
+                    const float t_sib = tie(sib), t_far = tie(far);
+                    if (t_sib > 0) w = 0.25f * std::min(1.f, t_far / t_sib);
+                }
+                L.wfar[size_t(a)][size_t(i)] = w;
             }
-            L.wfar[size_t(a)][size_t(i)] = w;
         }
-    });
+    }
 }
 
 namespace {
