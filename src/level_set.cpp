@@ -355,22 +355,36 @@ template <int D> void reinitialize(CellField<D>& phi, int n_rounds, bool high_or
     const GridShape<D>& g = phi.shape;
     const GridShape<D> gp(g.res + IVec<D>::Constant(2 * k_pad), g.h, g.origin - Vec<D>::Constant(k_pad * g.h));
     CellField<D> padded(gp);
-    for_each_cell(g, [&](const IVec<D>& c, Index i) { padded(c + IVec<D>::Constant(k_pad)) = phi[i]; });
-    // Axis by axis, so the corner blocks extrapolate values already extrapolated along earlier axes.
+    // The interior, row by row.
+    const int nx = g.res[0];
+    IVec<D> rows = g.res;
+    rows[0] = 1;
+    for_each_point<D>(rows, [&](const IVec<D>& r, Index row) {
+        const auto from = phi.data.begin() + row * nx;
+        std::copy(from, from + nx, padded.data.begin() + gp.index(IVec<D>(r + IVec<D>::Constant(k_pad))));
+    });
+    // Axis by axis, so the corner blocks extrapolate values already extrapolated along earlier
+    // axes: along axis a the k_pad layers beyond each side, over the whole padded range of the
+    // earlier axes and the interior of the later ones (not filled yet). Each cell reads the two
+    // interior cells along a next to its side, so the cells of one side are independent.
     for (int a = 0; a < D; ++a) {
         const int n = g.res[a];
-        for_each_cell(gp, [&](const IVec<D>& c, Index i) {
-            for (int b = a + 1; b < D; ++b)  // later axes are not filled yet: only their interior
-                if (c[b] < k_pad || c[b] >= k_pad + g.res[b]) return;
-            const int k = c[a] - k_pad;  // index along a in the original grid
-            if (k >= 0 && k < n) return;
-            const int edge = k < 0 ? 0 : n - 1, inner = n > 1 ? (k < 0 ? 1 : n - 2) : edge;
-            const int m = k < 0 ? -k : k - (n - 1);  // cells beyond the side
-            IVec<D> e = c, q = c;
-            e[a] = edge + k_pad;
-            q[a] = inner + k_pad;
-            padded[i] = padded(e) + m * (padded(e) - padded(q));
-        });
+        for (const bool low : {true, false}) {
+            IVec<D> box = gp.res, lo = IVec<D>::Zero();
+            for (int b = a + 1; b < D; ++b) { box[b] = g.res[b]; lo[b] = k_pad; }
+            box[a] = k_pad;
+            lo[a] = low ? 0 : k_pad + n;
+            for_each_point<D>(box, [&](const IVec<D>& q, Index) {
+                const IVec<D> c = q + lo;
+                const int k = c[a] - k_pad;  // index along a in the original grid
+                const int edge = k < 0 ? 0 : n - 1, inner = n > 1 ? (k < 0 ? 1 : n - 2) : edge;
+                const int m = k < 0 ? -k : k - (n - 1);  // cells beyond the side
+                IVec<D> e = c, in = c;
+                e[a] = edge + k_pad;
+                in[a] = inner + k_pad;
+                padded(c) = padded(e) + m * (padded(e) - padded(in));
+            });
+        }
     }
     reinitialize_in_box(padded, n_rounds, high_order, band_cells);
     for_each_cell(g, [&](const IVec<D>& c, Index i) { phi[i] = padded(c + IVec<D>::Constant(k_pad)); });

@@ -128,26 +128,38 @@ template <int D> Index ParticleLevelSet<D>::correct(CellField<D>& phi, bool use_
     const GridShape<D>& g = phi.shape;
     const std::vector<Index> esc = escaped(phi, use_air);
     if (esc.empty()) return 0;
-    phi_plus_ = phi;
-    phi_minus_ = phi;
-    CellField<D>& phi_plus = phi_plus_;
-    CellField<D>& phi_minus = phi_minus_;
+    // The cells of the interpolation stencil around each escaped particle take its sphere,
+    // s (r - |x - x_p|): the air's particles raise phi+ (max), the liquid's lower phi- (min), and
+    // each touched cell keeps the one of smaller magnitude. Only the touched cells change (for
+    // the others phi+ = phi- = phi), so they are listed rather than two copies of the grid made:
+    // sorted by cell, stably, each cell's maxima and minima come in the particles' order.
+    struct Touch {
+        Index cell;
+        Real phi_p;
+        bool air;
+    };
+    std::vector<Touch> touch;
+    touch.reserve(esc.size() * DimTraits<D>::n_corners);
     for (const Index p : esc) {
         const Real s = s_[size_t(p)], r = r_[size_t(p)];
         const Vec<D>& x = x_[size_t(p)];
-        // The cells of the interpolation stencil around the particle take its sphere, s (r - |x - x_p|).
         const Vec<D> gx = cell_coords(g, x);
         for (int k = 0; k < DimTraits<D>::n_corners; ++k) {
             IVec<D> c;
             for (int a = 0; a < D; ++a) c[a] = std::clamp(int(std::floor(gx[a])) + ((k >> a) & 1), 0, g.res[a] - 1);
-            const Real phi_p = s * (r - (g.cell_center(c) - x).norm());
-            if (s > 0) phi_plus(c) = std::max(phi_plus(c), phi_p);
-            else phi_minus(c) = std::min(phi_minus(c), phi_p);
+            touch.push_back({g.index(c), s * (r - (g.cell_center(c) - x).norm()), s > 0});
         }
     }
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < g.n_cells(); ++i)
-        phi[i] = std::abs(phi_plus[i]) <= std::abs(phi_minus[i]) ? phi_plus[i] : phi_minus[i];
+    std::stable_sort(touch.begin(), touch.end(), [](const Touch& u, const Touch& v) { return u.cell < v.cell; });
+    for (size_t k = 0; k < touch.size();) {
+        const Index i = touch[k].cell;
+        Real plus = phi[i], minus = phi[i];
+        for (; k < touch.size() && touch[k].cell == i; ++k) {
+            if (touch[k].air) plus = std::max(plus, touch[k].phi_p);
+            else minus = std::min(minus, touch[k].phi_p);
+        }
+        phi[i] = std::abs(plus) <= std::abs(minus) ? plus : minus;
+    }
     return Index(esc.size());
 }
 

@@ -57,7 +57,6 @@ private:
     std::vector<Real> r_;
     std::vector<std::int8_t> s_;   // +1 air side, -1 liquid side
     std::mt19937_64 rng_{20020101};  // fixed seed: runs are reproducible
-    CellField<D> phi_plus_, phi_minus_;  // correct()'s two fields, kept to reuse their storage
 };
 
 }  // namespace aq
