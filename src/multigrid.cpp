@@ -49,6 +49,15 @@ void team_zero(std::vector<float>& v, bool solo) {
     team_for(blocks, solo, [&](Index k) { std::fill(v.begin() + k * block, v.begin() + std::min(n, (k + 1) * block), 0.f); });
 }
 
+// v = 0 within the rows' spans of a level (span: its rows' ranges; nx cells a row), shared
+// among the team.
+void team_span_zero(std::vector<float>& v, const std::vector<std::pair<int, int>>& span, int nx, bool solo) {
+    team_for(Index(span.size()), solo, [&](Index row) {
+        const auto [lo, hi] = span[size_t(row)];
+        if (lo < hi) std::fill(v.begin() + row * nx + lo, v.begin() + row * nx + hi, 0.f);
+    });
+}
+
 // A row of scratch for the calling thread, at least n long: the smoother's neighbour sums, which
 // stay in the cache instead of going through an array of the whole level (docs/performance.md).
 float* row_scratch(int n) {
@@ -287,7 +296,7 @@ template <int D> void MultigridPreconditioner<D>::setup(const PoissonSystem<D>& 
 }
 
 // The active cells of each row lie in [span.first, span.second) (an empty span: none), so the
-// kernels skip the air of a free surface; r is zero outside the spans from here on.
+// kernels skip the air of a free surface.
 template <int D> void MultigridPreconditioner<D>::find_spans(Level& L) const {
     const int nx = L.res[0];
     const Index rows = L.n / nx;
@@ -300,7 +309,9 @@ template <int D> void MultigridPreconditioner<D>::find_spans(Level& L) const {
         while (hi > lo && !act[hi - 1]) --hi;
         L.span[size_t(row)] = {lo, hi};
     }
-    std::fill(L.r.begin(), L.r.end(), 0.f);
+    // x and r are zero outside the spans from here on (the kernels write only inside them).
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < L.n; ++i) L.x[size_t(i)] = L.r[size_t(i)] = 0.f;
 }
 
 // One Gauss-Seidel half-sweep over the cells of one colour ((sum of coordinates) % 2 == color).
@@ -527,7 +538,7 @@ template <int D> void MultigridPreconditioner<D>::solve_coarsest_serial(const Le
 template <int D> void MultigridPreconditioner<D>::vcycle(size_t l) const {
     const Level& L = levels_[l];
     if (l + 1 == levels_.size()) { solve_coarsest(L); return; }
-    team_zero(L.x, L.solo);
+    team_span_zero(L.x, L.span, L.res[0], L.solo);  // zero outside the spans already (find_spans)
     const int sweeps = l == 0 ? opt_.pre_sweeps : opt_.coarse_sweeps;
     for (int s = 0; s < sweeps; ++s) { smooth(L, 0); smooth(L, 1); }
     smooth_boundary(L, true);
@@ -548,9 +559,17 @@ template <int D> void MultigridPreconditioner<D>::apply(const std::vector<Real>&
     // One parallel region for the whole V-cycle: the kernels share their loops within it.
 #pragma omp parallel if (!L.solo)
     {
-        team_for(n, L.solo, [&](Index i) { L.b[size_t(i)] = L.active[size_t(i)] ? float(r[size_t(i)]) : 0.f; });
+        // Within the spans only: b is not read outside them, and z is zero there (x is).
+        for_each_row<D>(L.res, L.solo, [&](Index row, const IVec<D>&) {
+            const auto [lo, hi] = L.span[size_t(row)];
+            for (Index i = row * L.res[0] + lo; i < row * L.res[0] + hi; ++i)
+                L.b[size_t(i)] = L.active[size_t(i)] ? float(r[size_t(i)]) : 0.f;
+        });
         vcycle(0);
-        team_for(n, L.solo, [&](Index i) { z[size_t(i)] = L.x[size_t(i)]; });
+        for_each_row<D>(L.res, L.solo, [&](Index row, const IVec<D>&) {
+            const auto [lo, hi] = L.span[size_t(row)];
+            for (Index i = row * L.res[0] + lo; i < row * L.res[0] + hi; ++i) z[size_t(i)] = L.x[size_t(i)];
+        });
     }
 }
 

@@ -2,7 +2,9 @@
 #pragma once
 #include "types.h"
 
+#include <algorithm>
 #include <array>
+#include <utility>
 #include <vector>
 #ifdef _OPENMP
 #include <omp.h>
@@ -32,6 +34,57 @@ template <int K, class F> std::array<Real, K> ordered_sums(Index n, F&& add) {
     for (Index i = 0; i < n; ++i) add(i, total);
 #endif
     return total;
+}
+
+// Thread t's share of [0, n) under OpenMP's static schedule (OpenMP 5.2 §11.5.3: contiguous
+// chunks of about n / threads, one each, in thread order; libgomp gives the first n % threads
+// threads one iteration more), so that a loop can run over its own share by hand.
+inline std::pair<Index, Index> static_share(Index n, int threads, int t) {
+    const Index q = n / threads, r = n % threads;
+    const Index lo = t * q + std::min<Index>(t, r);
+    return {lo, lo + q + (t < r ? 1 : 0)};
+}
+
+// The same sums over the cells of the rows' spans only (rows of nx cells; row k's terms lie in
+// [k nx + spans[k].first, k nx + spans[k].second)), for terms that are zero elsewhere: each thread
+// takes its static share of [0, n) and skips the rest of it, so every share adds the same nonzero
+// terms in the same order as ordered_sums (a sum that starts at +0 and skips zeros is unchanged),
+// and the result has ordered_sums' bits. f(lo, hi, acc) adds the terms of cells [lo, hi).
+template <int K, class F>
+std::array<Real, K> ordered_span_sums(Index n, int nx, const std::vector<std::pair<int, int>>& spans, F&& add_range) {
+    std::array<Real, K> total{};
+    auto run = [&](Index lo, Index hi, std::array<Real, K>& acc) {
+        if (lo >= hi) return;
+        for (Index row = lo / nx; row <= (hi - 1) / nx; ++row) {
+            const Index a = std::max(lo, row * nx + spans[size_t(row)].first);
+            const Index b = std::min(hi, row * nx + spans[size_t(row)].second);
+            if (a < b) add_range(a, b, acc);
+        }
+    };
+#ifdef _OPENMP
+    std::vector<std::array<Real, K>> share(size_t(omp_get_max_threads()), std::array<Real, K>{});
+#pragma omp parallel
+    {
+        std::array<Real, K> acc{};
+        const auto [lo, hi] = static_share(n, omp_get_num_threads(), omp_get_thread_num());
+        run(lo, hi, acc);
+        share[size_t(omp_get_thread_num())] = acc;
+    }
+    for (const std::array<Real, K>& s : share)
+        for (int k = 0; k < K; ++k) total[size_t(k)] += s[size_t(k)];
+#else
+    run(0, n, total);
+#endif
+    return total;
+}
+
+// f(lo, hi) for the cells [lo, hi) of every row's span, the rows shared among the threads.
+template <class F> void for_each_span(int nx, const std::vector<std::pair<int, int>>& spans, F&& f) {
+#pragma omp parallel for schedule(static)
+    for (Index row = 0; row < Index(spans.size()); ++row) {
+        const auto [a, b] = spans[size_t(row)];
+        if (a < b) f(row * nx + a, row * nx + b);
+    }
 }
 
 }  // namespace aq

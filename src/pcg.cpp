@@ -15,16 +15,25 @@ namespace aq {
 namespace {
 
 // The CG vectors are zero off the unknowns by construction (b, A x and both preconditioners'
-// outputs are), so the kernels run over every entry without a test.
-Real dot(const std::vector<Real>& x, const std::vector<Real>& y) {
-    return ordered_sums<1>(Index(x.size()), [&](Index i, std::array<Real, 1>& s) { s[0] += x[size_t(i)] * y[size_t(i)]; })[0];
+// outputs are), so the kernels below visit only the rows' spans of unknowns (most of a free
+// surface's grid is air): sums in ordered_span_sums, which keeps ordered_sums' bits, and
+// element-wise updates that would only turn zeros into zeros elsewhere.
+using Spans = std::vector<std::pair<int, int>>;
+
+Real dot(const std::vector<Real>& x, const std::vector<Real>& y, int nx, const Spans& spans) {
+    return ordered_span_sums<1>(Index(x.size()), nx, spans, [&](Index lo, Index hi, std::array<Real, 1>& s) {
+        for (Index i = lo; i < hi; ++i) s[0] += x[size_t(i)] * y[size_t(i)];
+    })[0];
 }
 
 // Two dot products with x in one pass.
-std::pair<Real, Real> dot2(const std::vector<Real>& x, const std::vector<Real>& y, const std::vector<Real>& w) {
-    const std::array<Real, 2> st = ordered_sums<2>(Index(x.size()), [&](Index i, std::array<Real, 2>& s) {
-        s[0] += x[size_t(i)] * y[size_t(i)];
-        s[1] += x[size_t(i)] * w[size_t(i)];
+std::pair<Real, Real> dot2(const std::vector<Real>& x, const std::vector<Real>& y, const std::vector<Real>& w, int nx,
+                           const Spans& spans) {
+    const std::array<Real, 2> st = ordered_span_sums<2>(Index(x.size()), nx, spans, [&](Index lo, Index hi, std::array<Real, 2>& s) {
+        for (Index i = lo; i < hi; ++i) {
+            s[0] += x[size_t(i)] * y[size_t(i)];
+            s[1] += x[size_t(i)] * w[size_t(i)];
+        }
     });
     return {st[0], st[1]};
 }
@@ -37,14 +46,17 @@ Real max_abs(const std::vector<Real>& x) {
 }
 
 // x += alpha s, r -= alpha q, and max |r|, in one pass.
-Real update_x_r(Real alpha, const std::vector<Real>& s, const std::vector<Real>& q, std::vector<Real>& x, std::vector<Real>& r) {
+Real update_x_r(Real alpha, const std::vector<Real>& s, const std::vector<Real>& q, std::vector<Real>& x, std::vector<Real>& r,
+                int nx, const Spans& spans) {
+    const Index rows = Index(spans.size());
     Real m = 0;
 #pragma omp parallel for reduction(max : m) schedule(static)
-    for (Index i = 0; i < Index(x.size()); ++i) {
-        x[size_t(i)] += alpha * s[size_t(i)];
-        r[size_t(i)] -= alpha * q[size_t(i)];
-        m = std::max(m, std::abs(r[size_t(i)]));
-    }
+    for (Index row = 0; row < rows; ++row)
+        for (Index i = row * nx + spans[size_t(row)].first; i < row * nx + spans[size_t(row)].second; ++i) {
+            x[size_t(i)] += alpha * s[size_t(i)];
+            r[size_t(i)] -= alpha * q[size_t(i)];
+            m = std::max(m, std::abs(r[size_t(i)]));
+        }
     return m;
 }
 
@@ -141,6 +153,12 @@ template <int D> SolveResult PcgSolver<D>::solve(const PoissonSystem<D>& A, std:
     }
     for (std::vector<Real>* v : {&r_, &z_, &s_, &q_})
         if (v->size() != n) assign_large(*v, n, Real(0));  // huge pages for the 3D vectors
+    // The kernels below write only the rows' spans of unknowns, which change with the system:
+    // z starts at zero everywhere (s is copied from it, r and q are written whole).
+#pragma omp parallel for schedule(static)
+    for (Index i = 0; i < Index(n); ++i) z_[size_t(i)] = 0;
+    const int nx = A.grid().res[0];
+    const Spans& spans = A.spans();
     A.apply(x, q_);
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < Index(n); ++i) r_[size_t(i)] = b[size_t(i)] - q_[size_t(i)];
@@ -154,23 +172,24 @@ template <int D> SolveResult PcgSolver<D>::solve(const PoissonSystem<D>& A, std:
     res.ms_setup = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     precondition(r_, z_);
     s_ = z_;
-    Real rho = dot(z_, r_);
+    Real rho = dot(z_, r_, nx, spans);
     for (res.iters = 1; res.iters <= max_iters; ++res.iters) {
         A.apply(s_, q_);
-        const Real sq = dot(s_, q_);
+        const Real sq = dot(s_, q_, nx, spans);
         if (!(sq > 0)) break;  // breakdown: not positive definite on this subspace
         const Real alpha = rho / sq;
-        res.residual = update_x_r(alpha, s_, q_, x, r_) / b_norm;
+        res.residual = update_x_r(alpha, s_, q_, x, r_, nx, spans) / b_norm;
         if (res.residual <= tol) break;
         precondition(r_, z_);
         // Polak-Ribiere's beta (flexible CG), z.(r - r_old) / rho = -alpha z.q / rho: the float
         // V-cycle is linear only up to round-off, and this form keeps CG's convergence when the
         // preconditioner varies that little (Notay 2000); for a fixed one it equals z.r / rho.
-        const auto [rho_new, zq] = dot2(z_, r_, q_);
+        const auto [rho_new, zq] = dot2(z_, r_, q_, nx, spans);
         const Real beta = -alpha * zq / rho;
         rho = rho_new;
-#pragma omp parallel for schedule(static)
-        for (Index i = 0; i < Index(n); ++i) s_[size_t(i)] = z_[size_t(i)] + beta * s_[size_t(i)];
+        for_each_span(nx, spans, [&](Index lo, Index hi) {
+            for (Index i = lo; i < hi; ++i) s_[size_t(i)] = z_[size_t(i)] + beta * s_[size_t(i)];
+        });
     }
     if (res.residual <= tol) res.converged = true;
     res.iters = std::min(res.iters, max_iters);

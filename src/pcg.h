@@ -14,6 +14,9 @@ template <int D> class Preconditioner {
 public:
     virtual ~Preconditioner() = default;
     virtual void setup(const PoissonSystem<D>& A) = 0;
+    // z = M^-1 r. z has (or is resized to) the grid's size and must be zero off the unknowns: the
+    // multigrid writes only the rows' spans of its active cells and leaves the rest (the air of a
+    // free surface) as it is; PcgSolver zeroes its z at the start of each solve.
     virtual void apply(const std::vector<Real>& r, std::vector<Real>& z) const = 0;
 };
 

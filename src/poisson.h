@@ -35,6 +35,7 @@ public:
     void apply(const std::vector<Real>& x, std::vector<Real>& y) const;
     // Cells inside the rows' spans of unknowns: the cells apply() computes (it only zeroes the rest).
     Index span_cells() const;
+    const std::vector<std::pair<int, int>>& spans() const { return span_; }
     // Removes the mean of x over each pure-Neumann component (the constant null space).
     void project_null_space(std::vector<Real>& x) const;
     // u <- u - dt w (p_H - p_L - j) on every face of nonzero weight.
