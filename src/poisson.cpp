@@ -39,23 +39,26 @@ void PoissonSystem<D>::assemble_free_surface(const CellField<D>& phi, const Cell
 #pragma omp parallel for reduction(+ : n_unk) schedule(static)
     for (Index i = 0; i < g.n_cells(); ++i) n_unk += (unknown_[size_t(i)] = phi[i] < 0);
     n_unknowns_ = n_unk;
-    auto J_at = [&](const IVec<D>& c) { return J ? (*J)(c) : Real(0); };
 
     int clamps = 0;
+    // The cells of a face by flat index (grid.h's face_cells): an IVec copied with one coordinate
+    // changed stalls the loads that follow (docs/performance.md).
+    auto J_of = [&](Index i) { return J ? (*J)[i] : Real(0); };
     for (int a = 0; a < D; ++a) {
-        for_each_face(g, a, [&](const IVec<D>& hi, Index f) {
-            const IVec<D> lo = hi - unit<D>(a);
-            const bool lo_in = hi[a] > 0, hi_in = hi[a] < g.res[a];
+        for_each_face(g, a, [&](const IVec<D>& c_hi, Index f) {
+            Index lo, hi;
+            bool lo_in, hi_in;
+            face_cells<D>(g.res, a, c_hi, lo, hi, lo_in, hi_in);
             if (!lo_in || !hi_in) {
                 // A domain side: a Neumann wall (w = 0), or open air at p = 0 on the face itself.
                 if (walls[a] != WallType::Open) return;
-                const IVec<D> c = lo_in ? lo : hi;
-                if (phi(c) >= 0) return;
+                const Index c = lo_in ? lo : hi;
+                if (phi[c] >= 0) return;
                 w_[a][size_t(f)] = beta / (0.5 * h);
-                jump_[a][size_t(f)] = (lo_in ? -1 : 1) * J_at(c);
+                jump_[a][size_t(f)] = (lo_in ? -1 : 1) * J_of(c);
                 return;
             }
-            const Real pl = phi(lo), ph = phi(hi);
+            const Real pl = phi[lo], ph = phi[hi];
             const bool l_liq = pl < 0, h_liq = ph < 0;
             if (!l_liq && !h_liq) return;  // air-air: the air velocity is extrapolated, not projected
             if (l_liq && h_liq) {
@@ -65,7 +68,7 @@ void PoissonSystem<D>::assemble_free_surface(const CellField<D>& phi, const Cell
             }
             // One side liquid: the crossing sits at lo + theta h (theta = phi_i / (phi_i - phi_{i+1})).
             const Real theta = pl / (pl - ph);
-            const Real J_G = (1 - theta) * J_at(lo) + theta * J_at(hi);
+            const Real J_G = (1 - theta) * J_of(lo) + theta * J_of(hi);
             Real dist = l_liq ? theta : 1 - theta;  // liquid centre to crossing, in cells
             if (dist < min_theta) {
                 dist = min_theta;
@@ -91,34 +94,36 @@ void PoissonSystem<D>::assemble_two_phase(const CellField<D>& phi, const CellFie
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < g.n_cells(); ++i) unknown_[size_t(i)] = 1;
     n_unknowns_ = g.n_cells();
-    auto J_at = [&](const IVec<D>& c) { return J ? (*J)(c) : Real(0); };
+    auto J_of = [&](Index i) { return J ? (*J)[i] : Real(0); };  // by flat index, as in assemble_free_surface
     auto beta_of = [&](bool liquid) { return liquid ? beta_l : beta_a; };
 
     for (int a = 0; a < D; ++a) {
         const IVec<D> fr = g.face_res(a);
-        for_each_point<D>(fr, [&](const IVec<D>& hi, Index f) {
-            const IVec<D> lo = hi - unit<D>(a);
-            const bool lo_in = hi[a] > 0, hi_in = hi[a] < g.res[a];
+        const Index st = GridShape<D>::stride(g.res, a);
+        for_each_point<D>(fr, [&](const IVec<D>& c_hi, Index f) {
+            Index lo, hi;
+            bool lo_in, hi_in;
+            face_cells<D>(g.res, a, c_hi, lo, hi, lo_in, hi_in);
             Real& w = w_[a][size_t(f)];
             Real& jump = jump_[a][size_t(f)];
             if (!lo_in || !hi_in) {
                 // Closed side: Neumann (w = 0). Open side: air at p = 0 on the face itself; a liquid
                 // cell there meets the air at the face, so its jump applies across it.
                 if (walls[a] != WallType::Open) return;
-                const IVec<D> c = lo_in ? lo : hi;
-                const bool liquid = phi(c) < 0;
+                const Index c = lo_in ? lo : hi;
+                const bool liquid = phi[c] < 0;
                 w = beta_of(liquid) / (0.5 * h);
-                if (liquid) jump = (lo_in ? -1 : 1) * J_at(c);
+                if (liquid) jump = (lo_in ? -1 : 1) * J_of(c);
                 return;
             }
-            const Real pl = phi(lo), ph = phi(hi);
+            const Real pl = phi[lo], ph = phi[hi];
             const bool l_liq = pl < 0, h_liq = ph < 0;
             if (l_liq == h_liq) {
                 w = beta_of(l_liq) / h;
             } else {
                 // The crossing sits at lo + theta h; s*J_G is p(hi side) - p(lo side) there.
                 const Real theta = pl / (pl - ph);
-                const Real J_G = (1 - theta) * J_at(lo) + theta * J_at(hi);
+                const Real J_G = (1 - theta) * J_of(lo) + theta * J_of(hi);
                 const Real s = l_liq ? -1 : 1;
                 const Real b_lo = beta_of(l_liq), b_hi = beta_of(h_liq);
                 jump = s * J_G;
@@ -137,11 +142,9 @@ void PoissonSystem<D>::assemble_two_phase(const CellField<D>& phi, const CellFie
                     // a fixed-point iteration in time, though, and at 1000:1 it diverges unless p*
                     // is already exact (docs/validation.md).
                     Real delta = 0;
-                    IVec<D> lo2 = lo, hi2 = hi;
-                    lo2[a] -= 1;
-                    hi2[a] += 1;
-                    if (p_prev && lo2[a] >= 0 && hi2[a] < g.res[a] && (phi(lo2) < 0) == l_liq && (phi(hi2) < 0) == h_liq)
-                        delta = ((*p_prev)(hi2) - (*p_prev)(hi)) - ((*p_prev)(lo) - (*p_prev)(lo2));
+                    const Index lo2 = lo - st, hi2 = hi + st;  // the next cells out along a
+                    if (p_prev && c_hi[a] - 2 >= 0 && c_hi[a] + 1 < g.res[a] && (phi[lo2] < 0) == l_liq && (phi[hi2] < 0) == h_liq)
+                        delta = ((*p_prev)[hi2] - (*p_prev)[hi]) - ((*p_prev)[lo] - (*p_prev)[lo2]);
                     // The face velocity belongs to the phase at the face centre (x_lo + h/2).
                     if (theta >= 0.5) { w = b_lo / h; jump += (1 - theta) * delta; }
                     else { w = b_hi / h; jump -= theta * delta; }
@@ -161,12 +164,18 @@ template <int D> void PoissonSystem<D>::finish(const FaceField<D>& u_star, Real 
     // Diagonal and right-hand side: (1/h) sum_f w_f (p_i - p_nb) = -div(u*)/dt - (1/h)(sum_lo w j - sum_hi w j).
     std::vector<Real>& scale = scale_;  // reused: a fresh 16 MB array a step (128^3) costs its page faults
     scale.resize(b_.size());
+    std::array<IVec<D>, D> fres;
+    std::array<Index, D> fstride;
+    for (int a = 0; a < D; ++a) {
+        fres[size_t(a)] = g.face_res(a);
+        fstride[size_t(a)] = GridShape<D>::stride(fres[size_t(a)], a);
+    }
     for_each_cell(g, [&](const IVec<D>& c, Index i) {
         scale[size_t(i)] = 0;
         if (!unknown_[size_t(i)]) return;
         Real d = 0, div = 0, jt = 0, mag = 0;
         for (int a = 0; a < D; ++a) {
-            const Index f_lo = g.face_index(a, c), f_hi = g.face_index(a, c + unit<D>(a));
+            const Index f_lo = GridShape<D>::flat(fres[size_t(a)], c), f_hi = f_lo + fstride[size_t(a)];
             d += w_[a][size_t(f_lo)] + w_[a][size_t(f_hi)];
             div += u_star.u[a][size_t(f_hi)] - u_star.u[a][size_t(f_lo)];
             jt += w_[a][size_t(f_hi)] * jump_[a][size_t(f_hi)] - w_[a][size_t(f_lo)] * jump_[a][size_t(f_lo)];
@@ -182,9 +191,10 @@ template <int D> void PoissonSystem<D>::finish(const FaceField<D>& u_star, Real 
     for (Index i = 0; i < Index(scale.size()); ++i) scale_max = std::max(scale_max, scale[size_t(i)]);
     b_scale_ = scale_max;
     for (int a = 0; a < D; ++a) {
-        assign_large(up_[size_t(a)], b_.size(), Real(0));
+        if (up_[size_t(a)].size() != b_.size()) assign_large(up_[size_t(a)], b_.size(), Real(0));  // every entry written below
         for_each_cell(g, [&](const IVec<D>& c, Index i) {
-            up_[size_t(a)][size_t(i)] = c[a] + 1 < g.res[a] ? couple_[a][size_t(g.face_index(a, c + unit<D>(a)))] : 0;
+            up_[size_t(a)][size_t(i)] =
+                c[a] + 1 < g.res[a] ? couple_[a][size_t(GridShape<D>::flat(fres[size_t(a)], c) + fstride[size_t(a)])] : 0;
         });
     }
     // Each row's unknowns lie in span_[row]: apply() writes zeros outside it without looking.
@@ -375,12 +385,14 @@ template <int D> Index PoissonSystem<D>::span_cells() const {
 template <int D> void PoissonSystem<D>::update_velocity(const std::vector<Real>& p, Real dt, FaceField<D>& u) const {
     const GridShape<D>& g = grid_;
     for (int a = 0; a < D; ++a) {
-        for_each_face(g, a, [&](const IVec<D>& hi, Index f) {
+        for_each_face(g, a, [&](const IVec<D>& c, Index f) {
             const Real w = w_[a][size_t(f)];
             if (w == 0) return;
-            const IVec<D> lo = hi - unit<D>(a);
-            const Real p_hi = hi[a] < g.res[a] && unknown_[size_t(g.index(hi))] ? p[size_t(g.index(hi))] : 0;
-            const Real p_lo = lo[a] >= 0 && unknown_[size_t(g.index(lo))] ? p[size_t(g.index(lo))] : 0;
+            Index lo, hi;
+            bool has_lo, has_hi;
+            face_cells<D>(g.res, a, c, lo, hi, has_lo, has_hi);
+            const Real p_hi = has_hi && unknown_[size_t(hi)] ? p[size_t(hi)] : 0;
+            const Real p_lo = has_lo && unknown_[size_t(lo)] ? p[size_t(lo)] : 0;
             u.u[a][size_t(f)] -= dt * w * (p_hi - p_lo - jump_[a][size_t(f)]);
         });
     }
