@@ -58,6 +58,24 @@ void team_span_zero(std::vector<float>& v, const std::vector<std::pair<int, int>
     });
 }
 
+// f(c, i) for the active cells i of one row (row: its index among the rows along x, span: the
+// range that holds its active cells), c the cell's coordinates.
+template <int D, class F>
+void for_each_active_in_row(const IVec<D>& res, const std::pair<int, int>& span, const std::vector<char>& active, Index row,
+                            F&& f) {
+    const auto [lo, hi] = span;
+    if (lo >= hi) return;
+    IVec<D> c = IVec<D>::Zero();
+    Index rest = row;
+    for (int a = 1; a < D; ++a) { c[a] = int(rest % res[a]); rest /= res[a]; }
+    for (int x = lo; x < hi; ++x) {
+        const Index i = row * res[0] + x;
+        if (!active[size_t(i)]) continue;
+        c[0] = x;
+        f(c, i);
+    }
+}
+
 // A row of scratch for the calling thread, at least n long: the smoother's neighbour sums, which
 // stay in the cache instead of going through an array of the whole level (docs/performance.md).
 float* row_scratch(int n) {
@@ -193,16 +211,8 @@ template <int D> void MultigridPreconditioner<D>::find_boundary(Level& L) const 
         found.resize(size_t(n_threads));
         std::vector<Index>& mine = found[size_t(me)];
 #pragma omp for schedule(static)
-        for (Index row = 0; row < rows; ++row) {
-            const auto [lo_x, hi_x] = L.span[size_t(row)];
-            if (lo_x >= hi_x) continue;
-            IVec<D> c = IVec<D>::Zero();
-            Index rest = row;
-            for (int a = 1; a < D; ++a) { c[a] = int(rest % L.res[a]); rest /= L.res[a]; }
-            for (int x = lo_x; x < hi_x; ++x) {
-                const Index i = row * nx + x;
-                if (!L.active[size_t(i)]) continue;
-                c[0] = x;
+        for (Index row = 0; row < rows; ++row)
+            for_each_active_in_row<D>(L.res, L.span[size_t(row)], L.active, row, [&](const IVec<D>& c, Index i) {
                 float sum = 0, lo = std::numeric_limits<float>::max(), hi = 0;
                 for (int a = 0; a < D; ++a) {
                     const Index st = L.stride[size_t(a)];
@@ -215,8 +225,7 @@ template <int D> void MultigridPreconditioner<D>::find_boundary(Level& L) const 
                 }
                 const float d = L.diag[size_t(i)];
                 if (d > 1.01f * sum || hi > 4 * lo) mine.push_back(i);
-            }
-        }
+            });
     }
     L.boundary.clear();
     for (const std::vector<Index>& f : found) L.boundary.insert(L.boundary.end(), f.begin(), f.end());
@@ -385,16 +394,8 @@ template <int D> void MultigridPreconditioner<D>::interpolation_weights(Level& L
     const int nx = L.res[0];
     const Index rows = L.n / nx;
 #pragma omp parallel for schedule(static)
-    for (Index row = 0; row < rows; ++row) {
-        const auto [lo_x, hi_x] = L.span[size_t(row)];
-        if (lo_x >= hi_x) continue;
-        IVec<D> q = IVec<D>::Zero();
-        Index rest = row;
-        for (int a = 1; a < D; ++a) { q[a] = int(rest % L.res[a]); rest /= L.res[a]; }
-        for (int x = lo_x; x < hi_x; ++x) {
-            const Index i = row * nx + x;
-            if (!L.active[size_t(i)]) continue;
-            q[0] = x;
+    for (Index row = 0; row < rows; ++row)
+        for_each_active_in_row<D>(L.res, L.span[size_t(row)], L.active, row, [&](const IVec<D>& q, Index i) {
             for (int a = 0; a < D; ++a) {
                 float w = 0.25f;
                 if (opt_.operator_weights) {
@@ -411,8 +412,7 @@ template <int D> void MultigridPreconditioner<D>::interpolation_weights(Level& L
                 }
                 L.wfar[size_t(a)][size_t(i)] = w;
             }
-        }
-    }
+        });
 }
 
 namespace {

@@ -36,9 +36,10 @@ template <int K, class F> std::array<Real, K> ordered_sums(Index n, F&& add) {
     return total;
 }
 
-// Thread t's share of [0, n) under OpenMP's static schedule (OpenMP 5.2 §11.5.3: contiguous
-// chunks of about n / threads, one each, in thread order; libgomp gives the first n % threads
-// threads one iteration more), so that a loop can run over its own share by hand.
+// Thread t's share of [0, n) under `schedule(static)` without a chunk size, as libgomp splits
+// it: one contiguous chunk a thread, in thread order, the first n % threads threads one
+// iteration longer; so that a loop can run over its own share by hand (ordered_span_sums; the
+// V-cycle and PCG checksums, odd sizes among them, are the same bits as with the omp for).
 inline std::pair<Index, Index> static_share(Index n, int threads, int t) {
     const Index q = n / threads, r = n % threads;
     const Index lo = t * q + std::min<Index>(t, r);
