@@ -2,11 +2,14 @@
 // redistancing (rows skewed, planes pipelined over the threads), the velocity extrapolation (only
 // the faces to fill visited), the particles' escape tests, radii and reseeding. Each gives the
 // same bits on 1, 2 and 3 threads (3 on this 2-core machine also checks the pipeline when a thread
-// is descheduled), and the extrapolation is checked against the answer for a plane.
+// is descheduled), and the extrapolation is checked against the answer for a plane. The
+// particle correction (a list of the touched cells) and the sums over the rows' spans of the CG
+// vectors are checked bit for bit against the forms they replaced.
 #include "extrapolate.h"
 #include "interpolate.h"
 #include "liquid_solver.h"
 #include "level_set.h"
+#include "ordered_sum.h"
 #include "particle_level_set.h"
 #include "shapes.h"
 #include "test_helpers.h"
@@ -15,6 +18,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <random>
+#include <utility>
 #include <vector>
 #ifdef _OPENMP
 #include <omp.h>
@@ -364,6 +369,76 @@ TEST_CASE_TEMPLATE("particles: advection, escapes, radii and reseeding give the 
     check_all_equal(runs);
     MESSAGE("D=" << D << ": " << runs[0].x.size() << " particles, " << runs[0].escaped << " escapes used");
     CHECK(runs[0].escaped > 0);  // the correction did run
+}
+
+TEST_CASE_TEMPLATE("the particle correction gives the two-grid union's bits: phi+ and phi- from every escaped sphere, the smaller kept", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
+    constexpr int D = DimT::value;
+    const GridShape<D> g = test::unit_grid<D>(D == 2 ? 64 : 24);
+    CellField<D> phi = column_and_drop(g);
+    reinitialize(phi, 2, false);
+    const FaceField<D> u = test::swirl<D>(g);
+    ParticleLevelSet<D> pls{ParticleLevelSetParams{}};
+    pls.seed(phi);
+    pls.advect(u, 0.05);  // a couple of cells: many particles end up on the wrong side
+    // Enright et al. 2002 §3.2, as correct() did it before it listed the touched cells: the
+    // escaped particles in order, their spheres in two copies of the grid, then a merge.
+    CellField<D> plus = phi, minus = phi;
+    Index n_escaped = 0;
+    for (Index p = 0; p < pls.size(); ++p) {
+        const Real s = pls.signs()[size_t(p)], r = pls.radii()[size_t(p)];
+        const Vec<D>& x = pls.positions()[size_t(p)];
+        if (s * sample(phi, x) >= -r) continue;
+        ++n_escaped;
+        const Vec<D> gx = cell_coords(g, x);
+        for (int k = 0; k < DimTraits<D>::n_corners; ++k) {
+            IVec<D> c;
+            for (int a = 0; a < D; ++a) c[a] = std::clamp(int(std::floor(gx[a])) + ((k >> a) & 1), 0, g.res[a] - 1);
+            const Real phi_p = s * (r - (g.cell_center(c) - x).norm());
+            if (s > 0) plus(c) = std::max(plus(c), phi_p);
+            else minus(c) = std::min(minus(c), phi_p);
+        }
+    }
+    CellField<D> expected = phi;
+    for (Index i = 0; i < g.n_cells(); ++i) expected[i] = std::abs(plus[i]) <= std::abs(minus[i]) ? plus[i] : minus[i];
+    CellField<D> got = phi;
+    const Index used = pls.correct(got, true);
+    Index changed = 0;
+    for (Index i = 0; i < g.n_cells(); ++i) changed += got[i] != phi[i];
+    MESSAGE("D=" << D << ": " << used << " escaped particles changed " << changed << " cells");
+    CHECK(used == n_escaped);
+    CHECK(changed > 0);  // the correction did something to compare
+    CHECK(got.data == expected.data);
+}
+
+TEST_CASE("sums over the rows' spans give ordered_sums' bits on 1, 2 and 3 threads, odd sizes too") {
+    // Terms that are zero outside each row's span (as the CG vectors are off the unknowns), rows of
+    // odd length and an odd count, so that the threads' static shares split rows and spans.
+    for (const auto& [nx, rows] : {std::pair<int, int>{37, 29}, std::pair<int, int>{64, 48}}) {
+        const Index n = Index(nx) * rows;
+        std::mt19937 rng(7);
+        std::uniform_int_distribution<int> at(0, nx);
+        std::uniform_real_distribution<Real> value(-1, 1);
+        std::vector<std::pair<int, int>> spans(static_cast<size_t>(rows));
+        std::vector<Real> x(static_cast<size_t>(n), 0.0), y(static_cast<size_t>(n), 0.0);
+        for (int row = 0; row < rows; ++row) {
+            int lo = at(rng), hi = at(rng);
+            if (lo > hi) std::swap(lo, hi);
+            if (row % 5 == 0) hi = lo;  // some rows hold nothing
+            spans[size_t(row)] = {lo, hi};
+            for (int i = lo; i < hi; ++i) {
+                x[size_t(row * nx + i)] = value(rng);
+                y[size_t(row * nx + i)] = value(rng) * 1e3;
+            }
+        }
+        const auto runs = on_threads([&] {
+            const Real all = ordered_sums<1>(n, [&](Index i, std::array<Real, 1>& s) { s[0] += x[size_t(i)] * y[size_t(i)]; })[0];
+            const Real in_spans = ordered_span_sums<1>(n, nx, spans, [&](Index lo, Index hi, std::array<Real, 1>& s) {
+                for (Index i = lo; i < hi; ++i) s[0] += x[size_t(i)] * y[size_t(i)];
+            })[0];
+            return std::pair<Real, Real>{all, in_spans};
+        });
+        for (const auto& [all, in_spans] : runs) CHECK(all == in_spans);
+    }
 }
 
 #ifdef _OPENMP
