@@ -76,9 +76,7 @@ template <int D, class F> void for_each_run(const IVec<D>& r, F&& f) {
     const Index rows = GridShape<D>::count(r) / r[0];
 #pragma omp parallel for schedule(static)
     for (Index row = 0; row < rows; ++row) {
-        IVec<D> c = IVec<D>::Zero();
-        Index rest = row;
-        for (int a = 1; a < D; ++a) { c[a] = int(rest % r[a]); rest /= r[a]; }
+        IVec<D> c = GridShape<D>::unflat(r, row * r[0]);  // the row's first point
         for (int x = 0; x < r[0]; x += k_run) {
             c[0] = x;
             f(c, row * r[0] + x, std::min(k_run, r[0] - x));

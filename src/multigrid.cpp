@@ -65,9 +65,7 @@ void for_each_active_in_row(const IVec<D>& res, const std::pair<int, int>& span,
                             F&& f) {
     const auto [lo, hi] = span;
     if (lo >= hi) return;
-    IVec<D> c = IVec<D>::Zero();
-    Index rest = row;
-    for (int a = 1; a < D; ++a) { c[a] = int(rest % res[a]); rest /= res[a]; }
+    IVec<D> c = GridShape<D>::unflat(res, row * res[0]);  // the row's first cell
     for (int x = lo; x < hi; ++x) {
         const Index i = row * res[0] + x;
         if (!active[size_t(i)]) continue;
@@ -90,10 +88,7 @@ template <int D, class F> void for_each_row(const IVec<D>& res, bool solo, F&& f
     Index rows = 1;
     for (int a = 1; a < D; ++a) rows *= res[a];
     team_for(rows, solo, [&](Index row) {
-        IVec<D> c = IVec<D>::Zero();
-        Index rest = row;
-        for (int a = 1; a < D; ++a) { c[a] = int(rest % res[a]); rest /= res[a]; }
-        f(row, c);
+        f(row, GridShape<D>::unflat(res, row * res[0]));  // the row's first cell
     });
 }
 
@@ -467,11 +462,8 @@ template <int D> void MultigridPreconditioner<D>::restrict_to(const Level& f, co
                     const Index row = Index(qz) * rows_per_slab + rr;
                     const auto [lo, hi] = f.span[size_t(row)];
                     if (lo >= hi) continue;
-                    IVec<D> q = IVec<D>::Zero();
-                    Index rest = row;
-                    for (int a = 1; a < D; ++a) { q[a] = int(rest % f.res[a]); rest /= f.res[a]; }
                     const Index base = row * nx;
-                    const CoarseRows<D> cr(q, c.res, c.stride);
+                    const CoarseRows<D> cr(GridShape<D>::unflat(f.res, base), c.res, c.stride);
                     for (int x = lo; x < hi; ++x) {
                         const Index i = base + x;
                         const float r = f.r[size_t(i)];

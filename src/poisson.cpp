@@ -222,9 +222,7 @@ template <int D> bool PoissonSystem<D>::one_connected_component() const {
     bool all = true;
 #pragma omp parallel for reduction(&& : all) schedule(static)
     for (Index row = 0; row < rows; ++row) {
-        IVec<D> c = IVec<D>::Zero();
-        Index rest = row;
-        for (int a = 1; a < D; ++a) { c[a] = int(rest % g.res[a]); rest /= g.res[a]; }
+        const IVec<D> c = GridShape<D>::unflat(g.res, row * nx);  // the row's first cell
         const Index base = row * nx;
         bool ok = true;
         for (int x = 0; x < nx; ++x) ok = ok && unknown_[size_t(base + x)];
@@ -360,9 +358,7 @@ template <int D> void PoissonSystem<D>::apply(const std::vector<Real>& x, std::v
     const Index rows = Index(span_.size());
 #pragma omp parallel for schedule(static)
     for (Index row = 0; row < rows; ++row) {
-        IVec<D> c = IVec<D>::Zero();
-        Index rest = row;
-        for (int a = 1; a < D; ++a) { c[a] = int(rest % g.res[a]); rest /= g.res[a]; }
+        const IVec<D> c = GridShape<D>::unflat(g.res, row * nx);  // the row's first cell
         const Index base = row * nx;
         const auto [lo, hi] = span_[size_t(row)];
         Real* yr = y.data() + base;
