@@ -20,6 +20,8 @@ add_library(aquaform_core STATIC
   volume_match.cpp
   liquid_solver.cpp
   simplex_mesh.cpp
+  multigrid_smooth.cpp
+  smooth_kernels.cpp
 )
 target_include_directories(aquaform_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # The AVX2 samplers must give the scalar samplers' bits (src/sample_avx2.h). GCC contracts a

@@ -2,97 +2,17 @@
 #include "multigrid.h"
 
 #include "big_array.h"
+#include "multigrid_team.h"
 #include "stencil_row.h"
 
 #include <algorithm>
 #include <cmath>
 #include <deque>
 #include <limits>
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 namespace aq {
 
-namespace {
-
-// The V-cycle runs inside one parallel region (apply). Each kernel below shares its loop among
-// the threads of that region (an orphaned `omp for`, one barrier at its end) instead of opening a
-// region of its own: a fork and a join cost microseconds, and a V-cycle at 256^2 opened about 140
-// regions (docs/performance.md). A level of at most MultigridOptions::solo_cells cells is too
-// small to share; one thread runs it and everything below it (solo: plain loops, no work-sharing)
-// while the others wait. Either way every cell gets the same operations in the same order, so the
-// result does not depend on the number of threads.
-template <class F> void team_for(Index n, bool solo, F&& f) {
-    if (solo) {
-        for (Index i = 0; i < n; ++i) f(i);
-        return;
-    }
-#pragma omp for schedule(static)
-    for (Index i = 0; i < n; ++i) f(i);
-}
-
-// f() on one thread of the team (the caller when solo), the others waiting at its end.
-template <class F> void team_single(bool solo, F&& f) {
-    if (solo) {
-        f();
-        return;
-    }
-#pragma omp single
-    f();
-}
-
-// v = 0, shared among the team in blocks.
-void team_zero(std::vector<float>& v, bool solo) {
-    constexpr Index block = 1 << 14;
-    const Index n = Index(v.size()), blocks = (n + block - 1) / block;
-    team_for(blocks, solo, [&](Index k) { std::fill(v.begin() + k * block, v.begin() + std::min(n, (k + 1) * block), 0.f); });
-}
-
-// v = 0 within the rows' spans of a level (span: its rows' ranges; nx cells a row), shared
-// among the team.
-void team_span_zero(std::vector<float>& v, const std::vector<std::pair<int, int>>& span, int nx, bool solo) {
-    team_for(Index(span.size()), solo, [&](Index row) {
-        const auto [lo, hi] = span[size_t(row)];
-        if (lo < hi) std::fill(v.begin() + row * nx + lo, v.begin() + row * nx + hi, 0.f);
-    });
-}
-
-// f(c, i) for the active cells i of one row (row: its index among the rows along x, span: the
-// range that holds its active cells), c the cell's coordinates.
-template <int D, class F>
-void for_each_active_in_row(const IVec<D>& res, const std::pair<int, int>& span, const std::vector<char>& active, Index row,
-                            F&& f) {
-    const auto [lo, hi] = span;
-    if (lo >= hi) return;
-    IVec<D> c = GridShape<D>::unflat(res, row * res[0]);  // the row's first cell
-    for (int x = lo; x < hi; ++x) {
-        const Index i = row * res[0] + x;
-        if (!active[size_t(i)]) continue;
-        c[0] = x;
-        f(c, i);
-    }
-}
-
-// A row of scratch for the calling thread, at least n long: the smoother's neighbour sums, which
-// stay in the cache instead of going through an array of the whole level (docs/performance.md).
-float* row_scratch(int n) {
-    thread_local std::vector<float> row;
-    if (row.size() < size_t(n)) row.resize(size_t(n));
-    return row.data();
-}
-
-// Calls f(row, c) for every row of a box (the cells along axis 0 that share the other
-// coordinates), shared among the team; c holds the row's coordinates with c[0] = 0.
-template <int D, class F> void for_each_row(const IVec<D>& res, bool solo, F&& f) {
-    Index rows = 1;
-    for (int a = 1; a < D; ++a) rows *= res[a];
-    team_for(rows, solo, [&](Index row) {
-        f(row, GridShape<D>::unflat(res, row * res[0]));  // the row's first cell
-    });
-}
-
-}  // namespace
+using namespace mg;
 
 template <int D> MultigridPreconditioner<D>::MultigridPreconditioner(const MultigridOptions& options) : opt_(options) {}
 
@@ -313,36 +233,15 @@ template <int D> void MultigridPreconditioner<D>::find_spans(Level& L) const {
         while (hi > lo && !act[hi - 1]) --hi;
         L.span[size_t(row)] = {lo, hi};
     }
+    find_bands(L);
     // x and r are zero outside the spans from here on (the kernels write only inside them).
 #pragma omp parallel for schedule(static)
     for (Index i = 0; i < L.n; ++i) L.x[size_t(i)] = L.r[size_t(i)] = 0.f;
 }
 
-// One Gauss-Seidel half-sweep over the cells of one colour ((sum of coordinates) % 2 == color).
-// Cells of one colour only read the other, so the rows run in parallel with the same result.
-// Each row computes the update of all its cells (vectorized) into a row of scratch, then keeps its colour's; the
-// discarded half reads cells that other rows are writing, and none of it is used.
-template <int D> void MultigridPreconditioner<D>::smooth(const Level& L, int color) const {
-    const int nx = L.res[0];
-    float* x = L.x.data();
-    for_each_row<D>(L.res, L.solo, [&](Index row, const IVec<D>& c) {
-        const auto [lo, hi] = L.span[size_t(row)];
-        if (lo >= hi) return;
-        int parity = color;
-        for (int a = 1; a < D; ++a) parity += c[a];
-        const Index base = row * nx;
-        float* t = row_scratch(nx);
-        neighbour_sum_row<float, D>(L.up, L.stride, L.res, c, base, lo, hi, x, t);
-        const float* inv = L.inv_diag.data() + base;
-        const float* b = L.b.data() + base;
-        for (int i = lo + ((lo + parity) & 1); i < hi; i += 2)
-            x[base + i] = (b[i] - t[i]) * inv[i];  // 0 where inactive
-    });
-}
-
 template <int D> void MultigridPreconditioner<D>::residual(const Level& L) const {
     const int nx = L.res[0];
-    for_each_row<D>(L.res, L.solo, [&](Index row, const IVec<D>& c) {
+    band_rows<D>(L.res, L.bands, L.solo, [&](Index row, const IVec<D>& c) {
         const auto [lo, hi] = L.span[size_t(row)];
         if (lo >= hi) return;
         const Index base = row * nx;
@@ -353,30 +252,6 @@ template <int D> void MultigridPreconditioner<D>::residual(const Level& L) const
         const float* x = L.x.data() + base;
         for (int i = lo; i < hi; ++i) r[i] = b[i] - r[i] - d[i] * x[i];  // 0 where inactive: b, x, d and couplings are
     });
-}
-
-// Gauss-Seidel over the boundary cells in list order (forward, pre-smoothing) or reverse
-// (post-smoothing: the adjoint, which keeps the V-cycle symmetric). Serial: the order matters.
-template <int D> void MultigridPreconditioner<D>::smooth_boundary(const Level& L, bool forward) const {
-    team_single(L.solo, [&] { smooth_boundary_serial(L, forward); });
-}
-
-template <int D> void MultigridPreconditioner<D>::smooth_boundary_serial(const Level& L, bool forward) const {
-    const Index nb = Index(L.boundary.size());
-    for (int sweep = 0; sweep < opt_.boundary_sweeps; ++sweep)
-        for (Index k = 0; k < nb; ++k) {
-            const Index q = L.boundary[size_t(forward ? k : nb - 1 - k)];
-            Index rest = q;
-            float s = L.b[size_t(q)];
-            for (int a = 0; a < D; ++a) {
-                const int ca = int(rest % L.res[a]);
-                rest /= L.res[a];
-                const Index st = L.stride[size_t(a)];
-                if (ca > 0) s -= L.up[size_t(a)][size_t(q - st)] * L.x[size_t(q - st)];
-                if (ca + 1 < L.res[a]) s -= L.up[size_t(a)][size_t(q)] * L.x[size_t(q + st)];
-            }
-            L.x[size_t(q)] = s * L.inv_diag[size_t(q)];
-        }
 }
 
 // The interpolation weight of the far block along each axis, per fine cell (multigrid.h): 1/4, the
@@ -494,7 +369,7 @@ template <int D> void MultigridPreconditioner<D>::restrict_to(const Level& f, co
 template <int D> void MultigridPreconditioner<D>::prolong_add(const Level& c, const Level& f) const {
     const int nx = f.res[0];
     const float* xc = c.x.data();
-    for_each_row<D>(f.res, f.solo, [&](Index row, const IVec<D>& q) {
+    band_rows<D>(f.res, f.bands, f.solo, [&](Index row, const IVec<D>& q) {
         const auto [lo, hi] = f.span[size_t(row)];
         if (lo >= hi) return;
         const CoarseRows<D> cr(q, c.res, c.stride);
@@ -532,7 +407,7 @@ template <int D> void MultigridPreconditioner<D>::vcycle(size_t l) const {
     if (l + 1 == levels_.size()) { solve_coarsest(L); return; }
     team_span_zero(L.x, L.span, L.res[0], L.solo);  // zero outside the spans already (find_spans)
     const int sweeps = l == 0 ? opt_.pre_sweeps : opt_.coarse_sweeps;
-    for (int s = 0; s < sweeps; ++s) { smooth(L, 0); smooth(L, 1); }
+    smooth_sweeps(L, 0, 2 * sweeps);  // red-black, `sweeps` times
     smooth_boundary(L, true);
     residual(L);
     restrict_to(L, levels_[l + 1]);
@@ -541,7 +416,7 @@ template <int D> void MultigridPreconditioner<D>::vcycle(size_t l) const {
     else vcycle(l + 1);
     prolong_add(levels_[l + 1], L);
     smooth_boundary(L, false);
-    for (int s = 0; s < sweeps; ++s) { smooth(L, 1); smooth(L, 0); }
+    smooth_sweeps(L, 1, 2 * sweeps);  // black-red: the adjoint
 }
 
 template <int D> void MultigridPreconditioner<D>::apply(const std::vector<Real>& r, std::vector<Real>& z) const {

@@ -41,6 +41,7 @@ struct MultigridOptions {
     int coarsest_cells = 256;  // a level with at most this many cells is solved exactly
     bool operator_weights = true;  // interpolation weights from the couplings (false: plain bilinear)
     Index solo_cells = 4096;       // a level with at most this many cells runs on one thread (multigrid.cpp)
+    bool wavefront = true;         // the sweeps as a wavefront over the slabs (false: one half-sweep at a time; same bits)
 };
 
 template <int D> class MultigridPreconditioner final : public Preconditioner<D> {
@@ -64,6 +65,7 @@ private:
         std::vector<char> anchored;            // in a component tied to a known pressure (not pure Neumann)
         std::vector<Index> boundary;           // cells that get the extra sweeps
         std::vector<std::pair<int, int>> span; // per row (along x): the range that holds its active cells
+        std::vector<int> bands;                // thread t's slabs: [bands[t], bands[t + 1]) (find_bands)
         mutable std::vector<float> x, b, r;
     };
 
@@ -73,8 +75,12 @@ private:
     void find_boundary(Level& L) const;
     void interpolation_weights(Level& L) const;
     void find_spans(Level& L) const;
+    void find_bands(Level& L) const;
     void factor_coarsest();
+    void smooth_row(const Level& L, Index row, const IVec<D>& c, int color) const;
     void smooth(const Level& L, int color) const;
+    void smooth_slab(const Level& L, int k, int color) const;
+    void smooth_sweeps(const Level& L, int color, int half) const;
     void smooth_boundary(const Level& L, bool forward) const;
     void smooth_boundary_serial(const Level& L, bool forward) const;
     void residual(const Level& L) const;

@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -183,6 +184,46 @@ TEST_CASE_TEMPLATE("multigrid PCG gives the same result with one thread and two"
         CHECK(one.r.converged);
         CHECK(two.r.converged);
         CHECK(diff <= 1e-5);
+    }
+    omp_set_num_threads(before);
+}
+
+// The wavefront smoother (multigrid.cpp's smooth_sweeps) claims the bits of one half-sweep at a
+// time on any number of threads: the V-cycle's output compared exactly. Every level but the
+// coarsest is shared among the threads (solo_cells small), so the coarse levels' bands are too
+// narrow for the full depth and the sweeps go in chunks; odd sizes give bands of unequal widths.
+TEST_CASE_TEMPLATE("the wavefront smoother gives the bits of one half-sweep at a time on 1, 2 and 3 threads", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
+    constexpr int D = DimT::value;
+    const int before = omp_get_max_threads();
+    for (int n : D == 2 ? std::vector<int>{97, 128} : std::vector<int>{33, 40}) {
+        for (Case c : {Case::FreeSurface, Case::Bubbles}) {
+            PoissonSystem<D> A;
+            assemble<D>(c, n, A);
+            std::vector<Real> r(A.rhs().size());
+            for (size_t i = 0; i < r.size(); ++i)
+                if (A.unknown()[i]) r[i] = std::sin(0.37 * Real(i)) + 0.2;
+            MultigridOptions shared;
+            shared.solo_cells = 64;
+            MultigridOptions plain = shared;
+            plain.wavefront = false;
+            MultigridPreconditioner<D> reference(plain);
+            omp_set_num_threads(1);
+            reference.setup(A);
+            std::vector<Real> z0;
+            reference.apply(r, z0);
+            for (int threads : {1, 2, 3}) {
+                omp_set_num_threads(threads);
+                MultigridPreconditioner<D> mg(shared);
+                mg.setup(A);
+                std::vector<Real> z;
+                mg.apply(r, z);
+                size_t differ = 0;
+                for (size_t i = 0; i < z.size(); ++i) differ += z[i] != z0[i];
+                MESSAGE("D=" << D << " n=" << n << " " << case_name(c) << ", " << threads << " threads: " << differ
+                             << " of " << z.size() << " cells differ");
+                CHECK(differ == 0);
+            }
+        }
     }
     omp_set_num_threads(before);
 }
