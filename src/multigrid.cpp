@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <limits>
 
 namespace aq {
@@ -146,63 +145,68 @@ template <int D> void MultigridPreconditioner<D>::find_boundary(Level& L) const 
     for (const std::vector<Index>& f : found) L.boundary.insert(L.boundary.end(), f.begin(), f.end());
 }
 
+// The coarsest matrix S, sparse, for a sparse Cholesky factorization (a 16^2 level's dense one
+// took 0.9 ms of each 2D two-phase set-up; docs/performance.md). A pure-Neumann component (no cell
+// tied to a known pressure) is singular, its null space the constants: its first cell is pinned
+// (its row and column dropped, its diagonal kept), and the solve projects the right side and the
+// answer of that component to mean zero, so the coarse solve is S's pseudo-inverse there,
+// (I - J) S_pinned^-1 (I - J), a symmetric positive semi-definite operator as CG needs.
 template <int D> void MultigridPreconditioner<D>::factor_coarsest() {
     const Level& L = levels_.back();
     coarse_cells_.clear();
+    coarse_free_.clear();
     std::vector<int> slot(size_t(L.n), -1);
     for (Index i = 0; i < L.n; ++i)
         if (L.active[size_t(i)]) { slot[size_t(i)] = int(coarse_cells_.size()); coarse_cells_.push_back(i); }
     const int m = int(coarse_cells_.size());
-    Eigen::MatrixXd M = Eigen::MatrixXd::Zero(m, m);
+    // The components, by a search over the couplings.
+    std::vector<std::vector<std::pair<int, double>>> nbr(static_cast<size_t>(m));
     for (int k = 0; k < m; ++k) {
         const Index i = coarse_cells_[size_t(k)];
-        M(k, k) = L.diag[size_t(i)];
         for (int a = 0; a < D; ++a) {
             const float c = L.up[size_t(a)][size_t(i)];
             if (c == 0) continue;
             const int j = slot[size_t(i + L.stride[size_t(a)])];
-            M(k, j) = M(j, k) = c;
+            nbr[size_t(k)].push_back({j, c});
+            nbr[size_t(j)].push_back({k, c});
         }
     }
-    // Pin the constant of each pure-Neumann component (zero row sums throughout): adding
-    // s 1 1^T there makes M definite and leaves the solution of a consistent system alone.
-    std::vector<char> seen(size_t(m), 0);
+    std::vector<char> pinned(size_t(m), 0), seen(size_t(m), 0);
     for (int s0 = 0; s0 < m; ++s0) {
         if (seen[size_t(s0)]) continue;
-        std::vector<int> comp;
-        std::deque<int> queue{s0};
+        std::vector<int> comp{s0};
         seen[size_t(s0)] = 1;
         bool anchored = false;
-        while (!queue.empty()) {
-            const int k = queue.front();
-            queue.pop_front();
-            comp.push_back(k);
-            for (int j = 0; j < m; ++j) {
-                if (j == k || M(k, j) == 0) continue;
-                if (!seen[size_t(j)]) { seen[size_t(j)] = 1; queue.push_back(j); }
-            }
+        for (size_t q = 0; q < comp.size(); ++q) {
+            const int k = comp[q];
             if (L.anchored[size_t(coarse_cells_[size_t(k)])]) anchored = true;
+            for (const auto& [j, c] : nbr[size_t(k)])
+                if (!seen[size_t(j)]) { seen[size_t(j)] = 1; comp.push_back(j); }
         }
         if (anchored) continue;
-        double mean = 0;
-        for (int k : comp) mean += M(k, k);
-        mean /= double(comp.size() * comp.size());
-        for (int k : comp)
-            for (int j : comp) M(k, j) += mean;
+        pinned[size_t(comp[0])] = 1;
+        coarse_free_.push_back(std::move(comp));
     }
-    coarse_llt_.compute(M);
     // Float coefficients can leave a nearly singular block indefinite by round-off: shift the
     // diagonal a little, then more; any SPD coarse solve keeps the V-cycle a valid preconditioner.
-    for (double shift : {1e-5, 1e-3, 1e-1}) {
-        if (coarse_llt_.info() == Eigen::Success) break;
-        M.diagonal() *= 1 + shift;
-        coarse_llt_.compute(M);
-    }
-    if (coarse_llt_.info() != Eigen::Success) {  // not seen: a Jacobi step instead of an exact solve
-        M = Eigen::MatrixXd(M.diagonal().cwiseMax(1e-300).asDiagonal());
-        coarse_llt_.compute(M);
-    }
-    coarse_rhs_.resize(m);
+    auto factor = [&](double diag_scale, bool jacobi) {
+        std::vector<Eigen::Triplet<double>> t;
+        t.reserve(size_t(m) * (2 * D + 1));
+        for (int k = 0; k < m; ++k) {
+            t.emplace_back(k, k, double(L.diag[size_t(coarse_cells_[size_t(k)])]) * diag_scale);
+            if (jacobi || pinned[size_t(k)]) continue;
+            for (const auto& [j, c] : nbr[size_t(k)])
+                if (!pinned[size_t(j)]) t.emplace_back(k, j, c);
+        }
+        Eigen::SparseMatrix<double> S(m, m);
+        S.setFromTriplets(t.begin(), t.end());
+        coarse_llt_.compute(S);
+        return coarse_llt_.info() == Eigen::Success;
+    };
+    if (factor(1, false)) return;
+    for (double shift : {1e-5, 1e-3, 1e-1})
+        if (factor(1 + shift, false)) return;
+    factor(1, true);  // not seen: a Jacobi step instead of an exact solve
 }
 
 template <int D> void MultigridPreconditioner<D>::setup(const PoissonSystem<D>& A) {
@@ -396,10 +400,23 @@ template <int D> void MultigridPreconditioner<D>::solve_coarsest(const Level& L)
 }
 
 template <int D> void MultigridPreconditioner<D>::solve_coarsest_serial(const Level& L) const {
-    for (size_t k = 0; k < coarse_cells_.size(); ++k) coarse_rhs_[Eigen::Index(k)] = L.b[size_t(coarse_cells_[k])];
-    const Eigen::VectorXd y = coarse_llt_.solve(coarse_rhs_);
+    const Eigen::Index m = Eigen::Index(coarse_cells_.size());
+    Eigen::VectorXd rhs(m);
+    for (Eigen::Index k = 0; k < m; ++k) rhs[k] = L.b[size_t(coarse_cells_[size_t(k)])];
+    auto remove_means = [&](Eigen::VectorXd& v) {  // of the pure-Neumann components
+        for (const std::vector<int>& comp : coarse_free_) {
+            double mean = 0;
+            for (int k : comp) mean += v[k];
+            mean /= double(comp.size());
+            for (int k : comp) v[k] -= mean;
+        }
+    };
+    remove_means(rhs);
+    for (const std::vector<int>& comp : coarse_free_) rhs[comp[0]] = 0;  // the pinned cell's row is its diagonal alone
+    Eigen::VectorXd y = coarse_llt_.solve(rhs);
+    remove_means(y);
     std::fill(L.x.begin(), L.x.end(), 0.f);
-    for (size_t k = 0; k < coarse_cells_.size(); ++k) L.x[size_t(coarse_cells_[k])] = float(y[Eigen::Index(k)]);
+    for (Eigen::Index k = 0; k < m; ++k) L.x[size_t(coarse_cells_[size_t(k)])] = float(y[k]);
 }
 
 template <int D> void MultigridPreconditioner<D>::vcycle(size_t l) const {

@@ -12,7 +12,7 @@
 // (restriction) expect; P's weights are scaled by the couplings (interpolation_weights), so that
 // air next to liquid at 1000:1 takes its own block's correction. Smoothing is red-black Gauss-Seidel, symmetric (red-black before the
 // coarse correction, black-red after), with extra sweeps on the cells next to a Dirichlet face or
-// a coefficient jump; the coarsest level is solved exactly by a dense Cholesky factorization, so
+// a coefficient jump; the coarsest level is solved exactly by a sparse Cholesky factorization, so
 // the V-cycle is a fixed symmetric positive operator, as CG needs.
 //
 // The hierarchy is stored in float (its result only preconditions; CG runs in double) and is
@@ -21,8 +21,9 @@
 #pragma once
 #include "pcg.h"
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
 
 #include <array>
 #include <utility>
@@ -92,11 +93,12 @@ private:
 
     MultigridOptions opt_;
     std::vector<Level> levels_;
-    // The coarsest level: its active cells, numbered, and the factorization of its matrix (with
-    // each pure-Neumann component's constant pinned, so that it is definite).
+    // The coarsest level: its active cells, numbered, and the sparse factorization of its matrix
+    // with one cell of each pure-Neumann component pinned, so that it is definite; the solve
+    // works with those components' mean-free parts (factor_coarsest).
     std::vector<Index> coarse_cells_;
-    Eigen::LLT<Eigen::MatrixXd> coarse_llt_;
-    mutable Eigen::VectorXd coarse_rhs_;
+    std::vector<std::vector<int>> coarse_free_;  // the pure-Neumann components (numbers; the first pinned)
+    Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> coarse_llt_;
 };
 
 }  // namespace aq

@@ -6,6 +6,7 @@
 #include "test_helpers.h"
 
 #include <cmath>
+#include <limits>
 #include <cstdlib>
 #include <string>
 
@@ -39,10 +40,18 @@ template <int D> Real still_water_speed(GfmVariant gfm, Real angle_deg, Real sec
     LiquidSolver<D> solver(g, params);
     solver.set_liquid(phi);
     Real max_speed = 0;
-    while (solver.time() < seconds - 1e-12) {
-        const StepMetrics m = solver.step(std::min(solver.max_dt(), seconds - solver.time()));
-        max_speed = std::max(max_speed, m.max_speed);
-        if (std::getenv("AQ_DEBUG")) MESSAGE("step " << m.step << " t " << m.t << " max " << m.max_speed << " it " << m.cg_iters << " res " << m.cg_residual << " div " << m.max_div);
+    try {
+        while (solver.time() < seconds - 1e-12) {
+            const StepMetrics m = solver.step(std::min(solver.max_dt(), seconds - solver.time()));
+            max_speed = std::max(max_speed, m.max_speed);
+            if (std::getenv("AQ_DEBUG")) MESSAGE("step " << m.step << " t " << m.t << " max " << m.max_speed << " it " << m.cg_iters << " res " << m.cg_residual << " div " << m.max_div);
+        }
+    } catch (const SimulationError& e) {
+        // A run that diverges far enough stops with the solver's error (a pressure solve on a
+        // velocity of 1e17 m/s does not converge): its speed is unbounded. Only the modified
+        // GFM's oblique cases do this (docs/validation.md); the checks below fail for the others.
+        MESSAGE("the run stopped at t = " << solver.time() << " s after |u| reached " << max_speed << " m/s: " << std::string(e.what()));
+        return std::numeric_limits<Real>::infinity();
     }
     return max_speed;
 }
