@@ -189,38 +189,60 @@ template <int D> double stencil_bytes(const PoissonSystem<D>& A) {
     return 8.0 * (D + 3) * n_span + 8.0 * (n - n_span);
 }
 
-template <int D> std::pair<double, double> time_stencil(const PoissonSystem<D>& A) {
+// STREAM's triad a = b + s c over arrays well beyond the caches (24 bytes per element, as STREAM
+// counts them). The first pass touches the pages.
+struct Triad {
+    std::vector<double> a, b, c;
+    explicit Triad(size_t n) : a(n), b(n, 1.0), c(n, 2.0) { pass(); }
+    double pass() {  // ms
+        const auto t0 = Clock::now();
+#pragma omp parallel for schedule(static)
+        for (Index i = 0; i < Index(a.size()); ++i) a[size_t(i)] = b[size_t(i)] + 3.0 * c[size_t(i)];
+        const double ms = ms_since(t0);
+        volatile double sink = a[a.size() / 2];
+        (void)sink;
+        return ms;
+    }
+    double gbs(double ms) const { return 24.0 * double(a.size()) / (ms * 1e-3) / 1e9; }
+};
+
+size_t triad_size(bool quick) { return quick ? (size_t(1) << 23) : (size_t(3) << 23); }
+
+struct StencilTiming {
+    double ms = 0, gbs = 0;
+    double stream_beside_gbs = 0;  // the triad's best, its passes between the applies (0: not run)
+};
+
+// The best of 10 applies. With `beside`, a triad pass follows each apply: this VM's bandwidth
+// moved by 40 % within an hour, so the kernel's share of STREAM is read against a STREAM of the
+// same seconds as well as against the run's first one.
+template <int D> StencilTiming time_stencil(const PoissonSystem<D>& A, Triad* beside = nullptr) {
     std::vector<Real> x, y;  // on huge pages, as the solvers' vectors are (big_array.h)
     assign_large(x, A.rhs().size(), Real(0));
     assign_large(y, A.rhs().size(), Real(0));
     std::copy(A.rhs().begin(), A.rhs().end(), x.begin());
     A.apply(x, y);
-    double best = 1e30;
+    double best = 1e30, best_triad = 1e30;
     for (int k = 0; k < 10; ++k) {
         const auto t0 = Clock::now();
         A.apply(x, y);
         best = std::min(best, ms_since(t0));
         std::swap(x, y);
+        if (beside) best_triad = std::min(best_triad, beside->pass());
     }
-    return {best, stencil_bytes(A) / (best * 1e-3) / 1e9};
+    StencilTiming t;
+    t.ms = best;
+    t.gbs = stencil_bytes(A) / (best * 1e-3) / 1e9;
+    if (beside) t.stream_beside_gbs = beside->gbs(best_triad);
+    return t;
 }
 
-// STREAM's triad a = b + s c over arrays well beyond the caches, best of 5, in GB/s (24 bytes
-// per element, as STREAM counts them).
+// The run's STREAM: best of 5 triad passes after the first.
 double stream_triad_gbs(bool quick) {
-    const size_t n = quick ? (size_t(1) << 23) : (size_t(3) << 23);
-    std::vector<double> a(n), b(n, 1.0), c(n, 2.0);
+    Triad t(triad_size(quick));
     double best = 1e30;
-    for (int rep = 0; rep < 6; ++rep) {
-        const auto t0 = Clock::now();
-#pragma omp parallel for schedule(static)
-        for (Index i = 0; i < Index(n); ++i) a[size_t(i)] = b[size_t(i)] + 3.0 * c[size_t(i)];
-        const double ms = ms_since(t0);
-        if (rep > 0) best = std::min(best, ms);  // the first touches the pages
-    }
-    volatile double sink = a[n / 2];
-    (void)sink;
-    return 24.0 * double(n) / (best * 1e-3) / 1e9;
+    for (int rep = 0; rep < 5; ++rep) best = std::min(best, t.pass());
+    return t.gbs(best);
 }
 
 nlohmann::json timing_json(const SolveTiming& t) {
@@ -259,9 +281,9 @@ template <int D> bool solve_side_by_side(const PoissonSystem<D>& A, bool eigen, 
         ok = ok && ei.converged;
     }
     out["speedup_vs_mic0"] = mic.ms / mg.ms;
-    const auto [ms, gbs] = time_stencil(A);
-    out["stencil_ms"] = ms;
-    out["stencil_gbs"] = gbs;
+    const StencilTiming st = time_stencil(A);
+    out["stencil_ms"] = st.ms;
+    out["stencil_gbs"] = st.gbs;
     return ok;
 }
 
@@ -332,9 +354,12 @@ bool run_solve_case_3d(const CaseSpec& spec, nlohmann::json& out) {
     // The same apply where every cell is an unknown (the box full of liquid): the kernel's
     // bandwidth without the dam break's seven eighths of air.
     A.assemble_free_surface(CellField<3>(g, -1.0), nullptr, u, dt, 1000, {}, 1e-3);
-    const auto [ms_full, gbs_full] = time_stencil(A);
-    out["stencil_full_ms"] = ms_full;
-    out["stencil_full_gbs"] = gbs_full;
+    Triad beside(triad_size(false));
+    const StencilTiming full = time_stencil(A, &beside);
+    out["stencil_full_ms"] = full.ms;
+    out["stencil_full_gbs"] = full.gbs;
+    out["stream_beside_gbs"] = full.stream_beside_gbs;
+    out["stencil_full_pct_of_stream_beside"] = 100 * full.gbs / full.stream_beside_gbs;
     return ok;
 }
 
@@ -419,6 +444,13 @@ int run_bench(const BenchOptions& options) {
                     ei ? bl["eigen_iccg"]["ms"].get<double>() : std::nan(""), ei ? bl["eigen_iccg"]["iters"].get<int>() : 0,
                     num("speedup_vs_mic0"), num("speedup_vs_eigen"), num("stencil_gbs"));
     }
+    for (const auto& c : report["cases"])
+        if (c.contains("stencil_full_gbs"))
+            std::printf("%s, every cell an unknown: the stencil apply moves %.1f GB/s, %.0f %% of the run's STREAM and %.0f %% of "
+                        "the %.1f GB/s of triad passes between the applies\n",
+                        c["name"].get<std::string>().c_str(), c["stencil_full_gbs"].get<double>(),
+                        c["stencil_full_pct_of_stream"].get<double>(), c["stencil_full_pct_of_stream_beside"].get<double>(),
+                        c["stream_beside_gbs"].get<double>());
     std::printf("(solves: one cold start to a 1e-6 relative max-norm residual, set-up included; ms/step: median of a "
                 "short run, mean: the same run's steps after the first, with the redistancing and reseeding; %.0f s in all)\n", report["wall_s"].get<double>());
     if (json_out.is_open()) {
