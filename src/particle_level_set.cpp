@@ -81,9 +81,17 @@ template <int D> void ParticleLevelSet<D>::seed(const CellField<D>& phi) {
 template <int D> void ParticleLevelSet<D>::advect(const FaceField<D>& u, Real dt) {
     const GridShape<D>& g = u.shape;
     const Vec<D> lo = g.origin.array() + 1e-9, hi = (g.origin + g.size()).array() - 1e-9;
-    auto clamp = [&](Vec<D> x) {  // clamp_to_domain with the bounds computed once
-        for (int a = 0; a < D; ++a) x[a] = std::isfinite(x[a]) ? std::clamp(x[a], lo[a], hi[a]) : g.origin[a];
-        return x;
+    // clamp_to_domain with the bounds computed once, as whole-vector operations: a loop that
+    // stored each coordinate of x and read x back whole stalled on store forwarding
+    // (docs/performance.md). For finite coordinates min(max(...)) is std::clamp's value, so the
+    // bits are the same.
+    const Vec<D> origin = g.origin;
+    auto clamp = [&](const Vec<D>& x) -> Vec<D> {
+        Vec<D> y = x.cwiseMax(lo).cwiseMin(hi);
+        if (!x.allFinite())  // rare: a particle in a velocity that is not finite
+            for (int a = 0; a < D; ++a)
+                if (!std::isfinite(x[a])) y[a] = origin[a];
+        return y;
     };
     // Shu-Osher TVD RK3 (Enright et al. advect particles at third order). A particle's three
     // stages depend on each other, so the particles go in blocks, stage by stage: the samples of a
