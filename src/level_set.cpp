@@ -441,47 +441,28 @@ template <int D> Real curvature(const CellField<D>& phi, const IVec<D>& c) {
     return std::clamp(kappa, -1 / h, 1 / h);
 }
 
-// Every step's metrics list the crossings (the shape error, SPEC §9): each thread lists those of
-// its share of the rows, in order, and the lists joined in thread order are the serial order, so
-// whoever sums over them gets the same bits. Serial, it was 3 % of a 256^2 two-phase step.
+// Every step's metrics list the crossings (the shape error, SPEC §9), rows in parallel in the
+// serial order (ordered_lists), so whoever sums over them gets the same bits. Serial, it was 3 %
+// of a 256^2 two-phase step.
 template <int D> std::vector<Crossing<D>> interface_crossings(const CellField<D>& phi) {
     const GridShape<D>& g = phi.shape;
     const int nx = g.res[0];
-    const Index rows = g.n_cells() / nx;
-    int threads = 1;
-#ifdef _OPENMP
-    threads = omp_get_max_threads();
-#endif
-    std::vector<std::vector<Crossing<D>>> parts(static_cast<size_t>(threads));
     std::array<Index, D> stride{};
     for (int a = 0; a < D; ++a) stride[size_t(a)] = GridShape<D>::stride(g.res, a);
-#pragma omp parallel num_threads(threads)
-    {
-        int t = 0, team = 1;
-#ifdef _OPENMP
-        t = omp_get_thread_num();
-        team = omp_get_num_threads();
-#endif
-        const auto [r0, r1] = static_share(rows, team, t);
-        std::vector<Crossing<D>>& xs = parts[size_t(t)];
-        for (Index row = r0; row < r1; ++row) {
-            IVec<D> c = GridShape<D>::unflat(g.res, row * nx);
-            for (int x = 0; x < nx; ++x) {
-                c[0] = x;
-                const Index i = row * nx + x;
-                for (int a = 0; a < D; ++a) {
-                    if (c[a] + 1 >= g.res[a]) continue;
-                    const Index j = i + stride[size_t(a)];
-                    if ((phi[i] < 0) == (phi[j] < 0)) continue;
-                    const Real theta = phi[i] / (phi[i] - phi[j]);
-                    xs.push_back({c, a, theta, g.cell_center(c) + theta * g.h * unit<D>(a).template cast<Real>()});
-                }
+    return ordered_lists<Crossing<D>>(g.n_cells() / nx, [&](Index row, std::vector<Crossing<D>>& xs) {
+        IVec<D> c = GridShape<D>::unflat(g.res, row * nx);
+        for (int x = 0; x < nx; ++x) {
+            c[0] = x;
+            const Index i = row * nx + x;
+            for (int a = 0; a < D; ++a) {
+                if (c[a] + 1 >= g.res[a]) continue;
+                const Index j = i + stride[size_t(a)];
+                if ((phi[i] < 0) == (phi[j] < 0)) continue;
+                const Real theta = phi[i] / (phi[i] - phi[j]);
+                xs.push_back({c, a, theta, g.cell_center(c) + theta * g.h * unit<D>(a).template cast<Real>()});
             }
         }
-    }
-    std::vector<Crossing<D>> all;
-    for (std::vector<Crossing<D>>& xs : parts) all.insert(all.end(), xs.begin(), xs.end());
-    return all;
+    });
 }
 
 namespace {

@@ -108,41 +108,24 @@ template <int D> void MultigridPreconditioner<D>::coarsen(const Level& f, Level&
 // Cells next to a Dirichlet face (the diagonal exceeds the couplings) or a coefficient jump (the
 // couplings differ by more than 4x): where the coarse grid represents the error worst.
 template <int D> void MultigridPreconditioner<D>::find_boundary(Level& L) const {
-    // Rows in parallel, each thread listing the cells of its contiguous share of the rows (a
-    // static schedule); the shares are joined in thread order, so the list (and the boundary
-    // sweeps' order) is the serial one.
+    // Rows in parallel, in the serial order (ordered_lists): the boundary sweeps' order.
     const int nx = L.res[0];
-    const Index rows = L.n / nx;
-    std::vector<std::vector<Index>> found;
-#pragma omp parallel
-    {
-        int n_threads = 1, me = 0;
-#ifdef _OPENMP
-        n_threads = omp_get_num_threads();
-        me = omp_get_thread_num();
-#endif
-#pragma omp single
-        found.resize(size_t(n_threads));
-        std::vector<Index>& mine = found[size_t(me)];
-#pragma omp for schedule(static)
-        for (Index row = 0; row < rows; ++row)
-            for_each_active_in_row<D>(L.res, L.span[size_t(row)], L.active, row, [&](const IVec<D>& c, Index i) {
-                float sum = 0, lo = std::numeric_limits<float>::max(), hi = 0;
-                for (int a = 0; a < D; ++a) {
-                    const Index st = L.stride[size_t(a)];
-                    for (float k : {c[a] > 0 ? L.up[size_t(a)][size_t(i - st)] : 0.f, L.up[size_t(a)][size_t(i)]}) {
-                        if (k == 0) continue;
-                        sum -= k;
-                        lo = std::min(lo, -k);
-                        hi = std::max(hi, -k);
-                    }
+    L.boundary = ordered_lists<Index>(L.n / nx, [&](Index row, std::vector<Index>& mine) {
+        for_each_active_in_row<D>(L.res, L.span[size_t(row)], L.active, row, [&](const IVec<D>& c, Index i) {
+            float sum = 0, lo = std::numeric_limits<float>::max(), hi = 0;
+            for (int a = 0; a < D; ++a) {
+                const Index st = L.stride[size_t(a)];
+                for (float k : {c[a] > 0 ? L.up[size_t(a)][size_t(i - st)] : 0.f, L.up[size_t(a)][size_t(i)]}) {
+                    if (k == 0) continue;
+                    sum -= k;
+                    lo = std::min(lo, -k);
+                    hi = std::max(hi, -k);
                 }
-                const float d = L.diag[size_t(i)];
-                if (d > 1.01f * sum || hi > 4 * lo) mine.push_back(i);
-            });
-    }
-    L.boundary.clear();
-    for (const std::vector<Index>& f : found) L.boundary.insert(L.boundary.end(), f.begin(), f.end());
+            }
+            const float d = L.diag[size_t(i)];
+            if (d > 1.01f * sum || hi > 4 * lo) mine.push_back(i);
+        });
+    });
 }
 
 // The coarsest matrix S, sparse, for a sparse Cholesky factorization (a 16^2 level's dense one

@@ -1,4 +1,4 @@
-// Parallel sums that give the same bits on every run (docs/performance.md).
+// Parallel sums and lists that give the same bits and order on every run (docs/performance.md).
 #pragma once
 #include "types.h"
 
@@ -86,6 +86,26 @@ template <class F> void for_each_span(int nx, const std::vector<std::pair<int, i
         const auto [a, b] = spans[size_t(row)];
         if (a < b) f(row * nx + a, row * nx + b);
     }
+}
+
+// What append(i, list) appends for i = 0, 1, ..., n - 1, in that order: each thread appends those
+// of its static share to a list of its own, and the lists are joined in thread order, so the
+// result is the serial loop's on any number of threads.
+template <class T, class F> std::vector<T> ordered_lists(Index n, F&& append) {
+    std::vector<T> all;
+#ifdef _OPENMP
+    std::vector<std::vector<T>> part(static_cast<size_t>(omp_get_max_threads()));
+#pragma omp parallel
+    {
+        const int t = omp_get_thread_num();
+        const auto [lo, hi] = static_share(n, omp_get_num_threads(), t);
+        for (Index i = lo; i < hi; ++i) append(i, part[size_t(t)]);
+    }
+    for (const std::vector<T>& p : part) all.insert(all.end(), p.begin(), p.end());
+#else
+    for (Index i = 0; i < n; ++i) append(i, all);
+#endif
+    return all;
 }
 
 }  // namespace aq

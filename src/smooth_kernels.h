@@ -1,4 +1,4 @@
-// The multigrid smoother's inner loops (multigrid.cpp's smooth_row): one colour's cells of a row
+// The multigrid smoother's inner loops (multigrid_smooth.cpp's smooth_row): one colour's cells of a row
 // that has all its neighbour rows, x[i] = (b[i] - sum of the neighbours' terms) * inv[i], the
 // terms added in neighbour_sum_row's order (stencil_row.h), so that the result has its bits.
 #pragma once

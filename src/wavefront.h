@@ -1,4 +1,4 @@
-// The multigrid smoother's schedule (multigrid.cpp): bands of slabs that hold equal work, and
+// The multigrid smoother's schedule (multigrid_smooth.cpp): bands of slabs that hold equal work, and
 // Gauss-Seidel half-sweeps done as a wavefront over the slabs of a band (docs/performance.md).
 // A slab is the cells that share their coordinate along the slowest axis: a row in 2D, a plane in
 // 3D.

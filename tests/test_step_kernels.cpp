@@ -441,6 +441,21 @@ TEST_CASE("sums over the rows' spans give ordered_sums' bits on 1, 2 and 3 threa
     }
 }
 
+TEST_CASE("ordered_lists gives the serial loop's list on 1, 2 and 3 threads") {
+    // An odd count, and items that only some i append (one to three each), so that the threads'
+    // lists differ in length; the interface crossings and the multigrid's boundary cells are built
+    // this way.
+    const Index n = 1001;
+    auto append = [](Index i, std::vector<Index>& out) {
+        for (Index k = 0; k < (i * 7) % 4; ++k) out.push_back(i * 10 + k);
+    };
+    std::vector<Index> serial;
+    for (Index i = 0; i < n; ++i) append(i, serial);
+    const auto runs = on_threads([&] { return ordered_lists<Index>(n, append); });
+    for (const std::vector<Index>& r : runs) CHECK(r == serial);
+    CHECK(serial.size() > size_t(n));  // the lists are not trivially one item each
+}
+
 #ifdef _OPENMP
 TEST_CASE_TEMPLATE("a run gives the same bits twice on 3 threads (sums add the threads' shares in order)", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
     constexpr int D = DimT::value;
