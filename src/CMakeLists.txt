@@ -22,6 +22,7 @@ add_library(aquaform_core STATIC
   simplex_mesh.cpp
   multigrid_smooth.cpp
   smooth_kernels.cpp
+  warm_start.cpp
 )
 target_include_directories(aquaform_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # The AVX2 samplers must give the scalar samplers' bits (src/sample_avx2.h). GCC contracts a

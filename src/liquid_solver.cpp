@@ -325,7 +325,10 @@ template <int D> void LiquidSolver<D>::project(Real dt, const CellField<D>* Jp, 
     } else {
         system_.assemble_free_surface(phi_, Jp, u_, dt, f.rho_liquid, params_.walls, pp.min_theta);
     }
-    std::vector<Real>& p = p_.data;  // warm start from the last pressure (SPEC §1 step 5)
+    // Warm start from the last pressure (SPEC §1 step 5), its jump moved with the interface (after
+    // the assembly: the modified GFM reads the last pressure as it was).
+    std::vector<Real>& p = p_.data;
+    warm_start_.carry_jump(p, phi_, Jp);
     const SolveResult r = pcg_.solve(system_, p, pp.tol, pp.max_iters);
     m.cg_iters += r.iters;
     m.cg_residual = r.residual;

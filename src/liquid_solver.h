@@ -6,6 +6,7 @@
 #include "pcg.h"
 #include "poisson.h"
 #include "step_metrics.h"
+#include "warm_start.h"
 
 #include <optional>
 #include <vector>
@@ -96,6 +97,7 @@ private:
     CellField<D> phi_next_;
     FaceField<D> u_next_;
     CellField<D> p_;
+    PressureWarmStart<D> warm_start_;  // the last pressure's jump carried with the interface
     std::optional<CellField<D>> target_;
     std::optional<CellField<D>> control_target_;
     Real target_size_ = 0;             // m: the control target's largest extent, for the auto damping
