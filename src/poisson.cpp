@@ -24,6 +24,7 @@ template <int D> void PoissonSystem<D>::reset(const GridShape<D>& grid) {
     assign_large(b_, nc, Real(0));
     assign_large(unknown_, nc, char(0));
     assign_large(component_, nc, -1);
+    if (singular_.size() == 1 && singular_[0].size() == nc) all_cells_.swap(singular_[0]);  // for the next such list
     singular_.clear();
     theta_clamps_ = 0;
 }
@@ -261,10 +262,16 @@ template <int D> void PoissonSystem<D>::find_null_spaces() {
             tied = tied || diag_[size_t(i)] > off * (1 + 1e-12);
         }
         if (tied) return;
-        singular_.assign(1, std::vector<Index>(size_t(n)));
+        // The list's storage is kept from the last assembly: a fresh one, zeroed by one thread and
+        // faulted in afresh, was about 0.25 ms of a 16 ms two-phase step at 256^2 (perf), the
+        // other thread waiting.
+        singular_.resize(1);
+        singular_[0].swap(all_cells_);
+        std::vector<Index>& all = singular_[0];
+        if (all.size() != size_t(n)) assign_large(all, size_t(n), Index(0));
 #pragma omp parallel for schedule(static)
         for (Index i = 0; i < n; ++i) {
-            singular_[0][size_t(i)] = i;
+            all[size_t(i)] = i;
             component_[size_t(i)] = 0;
         }
         return;

@@ -81,6 +81,7 @@ private:
     std::vector<Index> uf_parent_;
     std::vector<char> uf_tied_, uf_anchored_;
     std::vector<int> uf_slot_;
+    std::vector<Index> all_cells_;  // the storage of a one-component list 0 .. n - 1, between assemblies
     Real b_scale_ = 0;
     Index n_unknowns_ = 0;
     int theta_clamps_ = 0;
