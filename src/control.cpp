@@ -77,8 +77,11 @@ void apply_control_force(FaceField<D>& u, const CellField<D>& phi, const CellFie
 template <int D> void damp_velocity(FaceField<D>& u, Real rate, Real dt) {
     if (!(rate > 0)) return;
     const Real factor = std::exp(-rate * dt);
-    for (int a = 0; a < D; ++a)
-        for (Real& v : u.u[a]) v *= factor;
+    for (int a = 0; a < D; ++a) {
+        std::vector<Real>& ua = u.u[a];
+#pragma omp parallel for schedule(static)
+        for (Index i = 0; i < Index(ua.size()); ++i) ua[size_t(i)] *= factor;
+    }
 }
 
 Real auto_damping(Real k, Real rho, Real size) { return k > 0 && size > 0 ? std::sqrt(k / (rho * size)) : 0; }

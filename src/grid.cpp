@@ -19,14 +19,17 @@ template <int D> Real GridShape<D>::cell_volume() const {
 // Axis by axis (the box is separable): along each line of the axis, a forward and a backward scan
 // find every cell's distance to the nearest marked cell on the line, so a pass costs the same
 // for any radius (a max filter reads 2r + 1 cells a cell). The lines of an axis above x are
-// taken a row of x at a time, so the passes run over contiguous memory.
+// taken a row of x at a time, so the passes run over contiguous memory, in chunks of the row
+// small enough to give the threads work: in 2D the y pass is one block of lines, and whole rows
+// of 512 made it one task (serial, a third of a millisecond a step at 512^2). A chunk is at
+// least 64 cells (a cache line of the mask) so that two threads never write one line.
 template <int D> std::vector<char> dilate_box(const IVec<D>& res, const std::vector<char>& mask, int r) {
     std::vector<char> cur(mask), out(mask.size());
     Index stride = 1;
     for (int a = 0; a < D; ++a) {
         const int m = res[a];
         const Index inner = stride, outer = Index(mask.size()) / (stride * m);  // cells below axis a, blocks above it
-        constexpr Index k_chunk = 512;
+        const Index k_chunk = std::clamp<Index>(inner / 8 / 64 * 64, 64, 512);
         const Index chunks = (inner + k_chunk - 1) / k_chunk;
 #pragma omp parallel for schedule(static)
         for (Index task = 0; task < outer * chunks; ++task) {
