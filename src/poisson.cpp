@@ -45,6 +45,10 @@ void PoissonSystem<D>::assemble_free_surface(const CellField<D>& phi, const Cell
     // The cells of a face by flat index (grid.h's face_cells): an IVec copied with one coordinate
     // changed stalls the loads that follow (docs/performance.md).
     auto J_of = [&](Index i) { return J ? (*J)[i] : Real(0); };
+    // A liquid-liquid face's weight and coupling, divided out once: the same quotients, without
+    // two divisions a face (a division is several times a multiplication's cost, and the
+    // assembly's loops were bound by them).
+    const Real w_in = beta / h, couple_in = -beta / (h * h);
     for (int a = 0; a < D; ++a) {
         for_each_face(g, a, [&](const IVec<D>& c_hi, Index f) {
             Index lo, hi;
@@ -63,8 +67,8 @@ void PoissonSystem<D>::assemble_free_surface(const CellField<D>& phi, const Cell
             const bool l_liq = pl < 0, h_liq = ph < 0;
             if (!l_liq && !h_liq) return;  // air-air: the air velocity is extrapolated, not projected
             if (l_liq && h_liq) {
-                w_[a][size_t(f)] = beta / h;
-                couple_[a][size_t(f)] = -beta / (h * h);
+                w_[a][size_t(f)] = w_in;
+                couple_[a][size_t(f)] = couple_in;
                 return;
             }
             // One side liquid: the crossing sits at lo + theta h (theta = phi_i / (phi_i - phi_{i+1})).
@@ -97,6 +101,9 @@ void PoissonSystem<D>::assemble_two_phase(const CellField<D>& phi, const CellFie
     n_unknowns_ = g.n_cells();
     auto J_of = [&](Index i) { return J ? (*J)[i] : Real(0); };  // by flat index, as in assemble_free_surface
     auto beta_of = [&](bool liquid) { return liquid ? beta_l : beta_a; };
+    // A face within one phase: its weight and coupling divided out once per phase (the same
+    // quotients as below; see assemble_free_surface).
+    const Real w_same[2] = {beta_a / h, beta_l / h}, couple_same[2] = {-w_same[0] / h, -w_same[1] / h};
 
     for (int a = 0; a < D; ++a) {
         const IVec<D> fr = g.face_res(a);
@@ -120,7 +127,9 @@ void PoissonSystem<D>::assemble_two_phase(const CellField<D>& phi, const CellFie
             const Real pl = phi[lo], ph = phi[hi];
             const bool l_liq = pl < 0, h_liq = ph < 0;
             if (l_liq == h_liq) {
-                w = beta_of(l_liq) / h;
+                w = w_same[l_liq];
+                couple_[a][size_t(f)] = couple_same[l_liq];
+                return;
             } else {
                 // The crossing sits at lo + theta h; s*J_G is p(hi side) - p(lo side) there.
                 const Real theta = pl / (pl - ph);
@@ -171,19 +180,23 @@ template <int D> void PoissonSystem<D>::finish(const FaceField<D>& u_star, Real 
         fres[size_t(a)] = g.face_res(a);
         fstride[size_t(a)] = GridShape<D>::stride(fres[size_t(a)], a);
     }
+    // The scale of b's terms (rhs_scale: PCG's test for a right side that is round-off) is a
+    // magnitude, so it sums before it divides and multiplies by the reciprocals: four divisions
+    // a cell fewer in 2D, six in 3D, than term by term (they were most of this loop's time).
+    const Real inv_hdt = 1 / (h * dt), inv_h = 1 / h;
     for_each_cell(g, [&](const IVec<D>& c, Index i) {
         scale[size_t(i)] = 0;
         if (!unknown_[size_t(i)]) return;
-        Real d = 0, div = 0, jt = 0, mag = 0;
+        Real d = 0, div = 0, jt = 0, mag_u = 0, mag_j = 0;
         for (int a = 0; a < D; ++a) {
             const Index f_lo = GridShape<D>::flat(fres[size_t(a)], c), f_hi = f_lo + fstride[size_t(a)];
             d += w_[a][size_t(f_lo)] + w_[a][size_t(f_hi)];
             div += u_star.u[a][size_t(f_hi)] - u_star.u[a][size_t(f_lo)];
             jt += w_[a][size_t(f_hi)] * jump_[a][size_t(f_hi)] - w_[a][size_t(f_lo)] * jump_[a][size_t(f_lo)];
-            mag += (std::abs(u_star.u[a][size_t(f_hi)]) + std::abs(u_star.u[a][size_t(f_lo)])) / (h * dt) +
-                   (std::abs(w_[a][size_t(f_hi)] * jump_[a][size_t(f_hi)]) + std::abs(w_[a][size_t(f_lo)] * jump_[a][size_t(f_lo)])) / h;
+            mag_u += std::abs(u_star.u[a][size_t(f_hi)]) + std::abs(u_star.u[a][size_t(f_lo)]);
+            mag_j += std::abs(w_[a][size_t(f_hi)] * jump_[a][size_t(f_hi)]) + std::abs(w_[a][size_t(f_lo)] * jump_[a][size_t(f_lo)]);
         }
-        scale[size_t(i)] = mag;
+        scale[size_t(i)] = mag_u * inv_hdt + mag_j * inv_h;
         diag_[size_t(i)] = d / h;
         b_[size_t(i)] = -div / (h * dt) - jt / h;
     });
@@ -248,18 +261,23 @@ template <int D> void PoissonSystem<D>::find_null_spaces() {
         // some cell's diagonal exceeds its couplings.
         std::array<Index, D> stride{};
         for (int a = 0; a < D; ++a) stride[size_t(a)] = a == 0 ? 1 : stride[size_t(a - 1)] * g.res[a - 1];
+        // Row by row, the coordinates from the row (a cell's from its flat index took two
+        // 64-bit divisions an axis: a millisecond of CPU a step at 512^2).
         bool tied = false;
+        const int nx = g.res[0];
 #pragma omp parallel for reduction(|| : tied) schedule(static)
-        for (Index i = 0; i < n; ++i) {
-            Real off = 0;
-            Index rest = i;
-            for (int a = 0; a < D; ++a) {
-                const int ca = int(rest % g.res[a]);
-                rest /= g.res[a];
-                off -= up_[size_t(a)][size_t(i)];
-                if (ca > 0) off -= up_[size_t(a)][size_t(i - stride[size_t(a)])];
+        for (Index row = 0; row < n / nx; ++row) {
+            const IVec<D> c = GridShape<D>::unflat(g.res, row * nx);  // the row's first cell
+            for (int x = 0; x < nx; ++x) {
+                const Index i = row * nx + x;
+                Real off = 0;
+                for (int a = 0; a < D; ++a) {
+                    const int ca = a == 0 ? x : c[a];
+                    off -= up_[size_t(a)][size_t(i)];
+                    if (ca > 0) off -= up_[size_t(a)][size_t(i - stride[size_t(a)])];
+                }
+                tied = tied || diag_[size_t(i)] > off * (1 + 1e-12);
             }
-            tied = tied || diag_[size_t(i)] > off * (1 + 1e-12);
         }
         if (tied) return;
         // The list's storage is kept from the last assembly: a fresh one, zeroed by one thread and
