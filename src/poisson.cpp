@@ -419,18 +419,36 @@ template <int D> void PoissonSystem<D>::update_velocity(const std::vector<Real>&
     }
 }
 
+// Row by row with the faces' flat indices (a cell's coordinates from its flat index took 64-bit
+// divisions), and the division by h once at the end: it is monotone, so the largest quotient is
+// the largest |div| divided by h, the same bits.
 template <int D> Real PoissonSystem<D>::max_divergence(const FaceField<D>& u) const {
     const GridShape<D>& g = grid_;
+    const int nx = g.res[0];
+    std::array<IVec<D>, D> fres;
+    std::array<Index, D> fstride;
+    for (int a = 0; a < D; ++a) {
+        fres[size_t(a)] = g.face_res(a);
+        fstride[size_t(a)] = GridShape<D>::stride(fres[size_t(a)], a);
+    }
     Real m = 0;
 #pragma omp parallel for reduction(max : m) schedule(static)
-    for (Index i = 0; i < g.n_cells(); ++i) {
-        if (!unknown_[size_t(i)]) continue;
-        const IVec<D> c = g.coord(i);
-        Real div = 0;
-        for (int a = 0; a < D; ++a) div += u(a, c + unit<D>(a)) - u(a, c);
-        m = std::max(m, std::abs(div) / g.h);
+    for (Index row = 0; row < g.n_cells() / nx; ++row) {
+        const IVec<D> c = GridShape<D>::unflat(g.res, row * nx);  // the row's first cell
+        std::array<Index, D> f0;  // the face below it along each axis; x adds 1 in every face grid
+        for (int a = 0; a < D; ++a) f0[size_t(a)] = GridShape<D>::flat(fres[size_t(a)], c);
+        for (int x = 0; x < nx; ++x) {
+            if (!unknown_[size_t(row * nx + x)]) continue;
+            Real div = 0;
+            for (int a = 0; a < D; ++a) {
+                const std::vector<Real>& ua = u.u[size_t(a)];
+                const Index f_lo = f0[size_t(a)] + x;
+                div += ua[size_t(f_lo + fstride[size_t(a)])] - ua[size_t(f_lo)];
+            }
+            m = std::max(m, std::abs(div));
+        }
     }
-    return m;
+    return m / g.h;
 }
 
 template class PoissonSystem<2>;
