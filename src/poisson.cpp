@@ -294,8 +294,25 @@ template <int D> void PoissonSystem<D>::find_null_spaces() {
         }
         return;
     }
+    // The passes below visit each row's span of unknowns only (span_, set before this), in the
+    // order of a pass over every cell: the same unions in the same order, without the air of a
+    // free surface (7/8 of the dam break's cells at 128^3). The scratch is filled in parallel.
+    const int nx = g.res[0];
+    const Index rows = n / nx;
+    auto for_each_unknown = [&](auto&& f) {  // f(i, coordinates), serially in cell order
+        for (Index row = 0; row < rows; ++row) {
+            const auto [lo, hi] = span_[size_t(row)];
+            if (lo >= hi) continue;
+            IVec<D> c = GridShape<D>::unflat(g.res, row * nx);
+            for (int x = lo; x < hi; ++x) {
+                c[0] = x;
+                if (unknown_[size_t(row * nx + x)]) f(row * nx + x, c);
+            }
+        }
+    };
     std::vector<Index>& parent = uf_parent_;  // scratch kept between assemblies (page faults)
-    parent.resize(size_t(n));
+    if (parent.size() != size_t(n)) assign_large(parent, size_t(n), Index(0));
+#pragma omp parallel for schedule(static)
     for (Index i = 0; i < n; ++i) parent[size_t(i)] = i;
     auto find = [&](Index i) {
         while (parent[size_t(i)] != i) {
@@ -307,50 +324,43 @@ template <int D> void PoissonSystem<D>::find_null_spaces() {
     std::array<Index, D> stride{};
     for (int a = 0; a < D; ++a) stride[size_t(a)] = a == 0 ? 1 : stride[size_t(a - 1)] * g.res[a - 1];
     std::vector<char>& tied = uf_tied_;  // the cell's diagonal exceeds its couplings
-    tied.assign(size_t(n), 0);
-    IVec<D> c = IVec<D>::Zero();
-    for (Index i = 0; i < n; ++i) {
-        if (unknown_[size_t(i)]) {
-            Real off = 0;
-            for (int a = 0; a < D; ++a) {
-                const Index st = stride[size_t(a)];
-                const Real k_up = up_[size_t(a)][size_t(i)];
-                off -= k_up;
-                if (c[a] > 0) {
-                    const Real k_lo = up_[size_t(a)][size_t(i - st)];
-                    off -= k_lo;
-                    if (k_lo != 0) {
-                        const Index ri = find(i), rj = find(i - st);
-                        if (ri != rj) parent[size_t(std::max(ri, rj))] = std::min(ri, rj);
-                    }
+    assign_large(tied, size_t(n), char(0));
+    for_each_unknown([&](Index i, const IVec<D>& c) {
+        Real off = 0;
+        for (int a = 0; a < D; ++a) {
+            const Index st = stride[size_t(a)];
+            const Real k_up = up_[size_t(a)][size_t(i)];
+            off -= k_up;
+            if (c[a] > 0) {
+                const Real k_lo = up_[size_t(a)][size_t(i - st)];
+                off -= k_lo;
+                if (k_lo != 0) {
+                    const Index ri = find(i), rj = find(i - st);
+                    if (ri != rj) parent[size_t(std::max(ri, rj))] = std::min(ri, rj);
                 }
             }
-            tied[size_t(i)] = diag_[size_t(i)] > off * (1 + 1e-12);
         }
-        for (int a = 0; a < D; ++a) {  // odometer
-            if (++c[a] < g.res[a]) break;
-            c[a] = 0;
-        }
-    }
+        tied[size_t(i)] = diag_[size_t(i)] > off * (1 + 1e-12);
+    });
     // A component is anchored when any of its cells is tied; roots are each component's smallest
     // cell, so numbering the singular ones in cell order lists them as before.
     std::vector<char>& anchored = uf_anchored_;
-    anchored.assign(size_t(n), 0);
-    for (Index i = 0; i < n; ++i)
-        if (unknown_[size_t(i)] && tied[size_t(i)]) anchored[size_t(find(i))] = 1;
+    assign_large(anchored, size_t(n), char(0));
+    for_each_unknown([&](Index i, const IVec<D>&) {
+        if (tied[size_t(i)]) anchored[size_t(find(i))] = 1;
+    });
     std::vector<int>& slot = uf_slot_;
-    slot.assign(size_t(n), -1);
-    for (Index i = 0; i < n; ++i) {
-        if (!unknown_[size_t(i)]) continue;
+    assign_large(slot, size_t(n), -1);
+    for_each_unknown([&](Index i, const IVec<D>&) {
         const Index r = find(i);
-        if (anchored[size_t(r)]) continue;
+        if (anchored[size_t(r)]) return;
         if (slot[size_t(r)] < 0) {
             slot[size_t(r)] = int(singular_.size());
             singular_.emplace_back();
         }
         component_[size_t(i)] = slot[size_t(r)];
         singular_[size_t(slot[size_t(r)])].push_back(i);
-    }
+    });
 }
 
 template <int D> void PoissonSystem<D>::project_null_space(std::vector<Real>& x) const {
