@@ -262,7 +262,7 @@ template <int D> void PoissonSystem<D>::find_null_spaces() {
         std::array<Index, D> stride{};
         for (int a = 0; a < D; ++a) stride[size_t(a)] = a == 0 ? 1 : stride[size_t(a - 1)] * g.res[a - 1];
         // Row by row, the coordinates from the row (a cell's from its flat index took two
-        // 64-bit divisions an axis: a millisecond of CPU a step at 512^2).
+        // 64-bit divisions an axis: about a millisecond of CPU a step at 512^2, perf).
         bool tied = false;
         const int nx = g.res[0];
 #pragma omp parallel for reduction(|| : tied) schedule(static)
@@ -280,18 +280,19 @@ template <int D> void PoissonSystem<D>::find_null_spaces() {
             }
         }
         if (tied) return;
-        // The list's storage is kept from the last assembly: a fresh one, zeroed by one thread and
-        // faulted in afresh, was about 0.25 ms of a 16 ms two-phase step at 256^2 (perf), the
-        // other thread waiting.
+        // The list is kept from the last assembly (reset), where a list of every cell in cell
+        // order is 0 .. n - 1 already: a fresh one, zeroed by one thread and faulted in afresh,
+        // was about 0.25 ms of a 16 ms two-phase step at 256^2 (perf), the other thread waiting.
         singular_.resize(1);
         singular_[0].swap(all_cells_);
         std::vector<Index>& all = singular_[0];
-        if (all.size() != size_t(n)) assign_large(all, size_t(n), Index(0));
+        if (all.size() != size_t(n)) {
+            assign_large(all, size_t(n), Index(0));
 #pragma omp parallel for schedule(static)
-        for (Index i = 0; i < n; ++i) {
-            all[size_t(i)] = i;
-            component_[size_t(i)] = 0;
+            for (Index i = 0; i < n; ++i) all[size_t(i)] = i;
         }
+#pragma omp parallel for schedule(static)
+        for (Index i = 0; i < n; ++i) component_[size_t(i)] = 0;
         return;
     }
     // The passes below visit each row's span of unknowns only (span_, set before this), in the
@@ -429,9 +430,9 @@ template <int D> void PoissonSystem<D>::update_velocity(const std::vector<Real>&
     }
 }
 
-// Row by row with the faces' flat indices (a cell's coordinates from its flat index took 64-bit
-// divisions), and the division by h once at the end: it is monotone, so the largest quotient is
-// the largest |div| divided by h, the same bits.
+// Row by row over each row's span of unknowns (span_) with the faces' flat indices (a cell's
+// coordinates from its flat index took 64-bit divisions), and the division by h once at the
+// end: it is monotone, so the largest quotient is the largest |div| divided by h, the same bits.
 template <int D> Real PoissonSystem<D>::max_divergence(const FaceField<D>& u) const {
     const GridShape<D>& g = grid_;
     const int nx = g.res[0];
@@ -447,7 +448,8 @@ template <int D> Real PoissonSystem<D>::max_divergence(const FaceField<D>& u) co
         const IVec<D> c = GridShape<D>::unflat(g.res, row * nx);  // the row's first cell
         std::array<Index, D> f0;  // the face below it along each axis; x adds 1 in every face grid
         for (int a = 0; a < D; ++a) f0[size_t(a)] = GridShape<D>::flat(fres[size_t(a)], c);
-        for (int x = 0; x < nx; ++x) {
+        const auto [lo, hi] = span_[size_t(row)];
+        for (int x = lo; x < hi; ++x) {
             if (!unknown_[size_t(row * nx + x)]) continue;
             Real div = 0;
             for (int a = 0; a < D; ++a) {
