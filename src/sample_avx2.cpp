@@ -48,6 +48,41 @@ struct Corners {
     }
 };
 
+// The four points' samples at offsets o and o + 1 from their base indices, as two vectors: each
+// point's pair is one 16-byte load, and the four pairs are transposed. Along axis 0 the corners of
+// a cell are neighbours in memory; 16 such loads cost less than the 8 gathers they replace.
+struct Pairs {
+    const double* data;
+    int i[4];
+    AQ_AVX2 void operator()(Index o, __m256d& lo, __m256d& hi) const {
+        const __m256d a = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(data + i[0] + o)), _mm_loadu_pd(data + i[2] + o), 1);
+        const __m256d b = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(data + i[1] + o)), _mm_loadu_pd(data + i[3] + o), 1);
+        lo = _mm256_unpacklo_pd(a, b);
+        hi = _mm256_unpackhi_pd(a, b);
+    }
+};
+
+// blend_corners for four points whose axis-0 stride is 1, the corners loaded in pairs (Pairs).
+template <int D> AQ_AVX2 inline __m256d blend4_pairs(const Index* s, const __m256d* f, const Pairs& d) {
+    const __m256d one = _mm256_set1_pd(1);
+    __m256d c00, c01, c10, c11;  // the corners at offsets 0, sx; sy, sx + sy
+    d(0, c00, c01);
+    d(s[1], c10, c11);
+    if constexpr (D == 2) {
+        const __m256d g0 = _mm256_sub_pd(one, f[0]), g1 = _mm256_sub_pd(one, f[1]);
+        return add(add(add(mul(mul(g0, g1), c00), mul(mul(f[0], g1), c01)), mul(mul(g0, f[1]), c10)),
+                   mul(mul(f[0], f[1]), c11));
+    } else {
+        __m256d e00, e01, e10, e11;  // the same, at sz further
+        d(s[2], e00, e01);
+        d(s[1] + s[2], e10, e11);
+        const __m256d gx = _mm256_sub_pd(one, f[0]), gy = _mm256_sub_pd(one, f[1]), gz = _mm256_sub_pd(one, f[2]);
+        const __m256d lower = add(mul(gy, add(mul(gx, c00), mul(f[0], c01))), mul(f[1], add(mul(gx, c10), mul(f[0], c11))));
+        const __m256d upper = add(mul(gy, add(mul(gx, e00), mul(f[0], e01))), mul(f[1], add(mul(gx, e10), mul(f[0], e11))));
+        return add(mul(gz, lower), mul(f[2], upper));
+    }
+}
+
 // blend_corners for four points: d(o) gathers the corner at offset o from each point's base.
 template <int D> AQ_AVX2 inline __m256d blend4(const Index* s, const __m256d* f, const Corners& d) {
     const __m256d one = _mm256_set1_pd(1);
@@ -88,7 +123,14 @@ template <int D> AQ_AVX2 void velocities4(const FaceField<D>& u, const Vec<D>* x
             f[b] = a == b ? ff[b] : fc[b];
             s *= r;
         }
-        const __m256d va = blend4<D>(stride, f, Corners{u.u[size_t(a)].data(), i0});
+        __m256d va;
+        if (stride[0] == 1) {
+            Pairs pairs{u.u[size_t(a)].data(), {}};
+            _mm_storeu_si128(reinterpret_cast<__m128i*>(pairs.i), i0);
+            va = blend4_pairs<D>(stride, f, pairs);
+        } else {
+            va = blend4<D>(stride, f, Corners{u.u[size_t(a)].data(), i0});
+        }
         alignas(32) double out[4];
         _mm256_store_pd(out, va);
         for (int k = 0; k < 4; ++k) v[k][a] = out[k];
@@ -108,7 +150,13 @@ template <int D> AQ_AVX2 void linear4(const Real* data, const IVec<D>& res, cons
         i0 = _mm_add_epi32(i0, _mm_mullo_epi32(i, _mm_set1_epi32(int(s))));
         s *= r;
     }
-    _mm256_storeu_pd(out, blend4<D>(stride, f, Corners{data, i0}));
+    if (stride[0] == 1) {
+        Pairs pairs{data, {}};
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(pairs.i), i0);
+        _mm256_storeu_pd(out, blend4_pairs<D>(stride, f, pairs));
+    } else {
+        _mm256_storeu_pd(out, blend4<D>(stride, f, Corners{data, i0}));
+    }
 }
 
 }  // namespace
