@@ -51,7 +51,24 @@ template <int D> struct GridShape {
         for (int a = 0; a < D; ++a) { c[a] = int(i % r[a]); i /= r[a]; }
         return c;
     }
+    // c (a row's first point, c[0] = 0) becomes the next row's, in flat order: what unflat gives
+    // for the next row without its 64-bit divisions, which cost more than a short row's work (a
+    // row loop over a 128^3 level spent most of its time in them; docs/performance.md).
+    static void next_row(const IVec<D>& r, IVec<D>& c) {
+        for (int a = 1; a < D; ++a) {
+            if (++c[a] < r[a]) return;
+            c[a] = 0;
+        }
+    }
 };
+
+// f(row, c) for the rows [lo, hi) of an x-fastest box of resolution r, in order, c the row's first
+// point (c[0] = 0), found with one unflat and then next_row.
+template <int D, class F> void for_rows(const IVec<D>& r, Index lo, Index hi, F&& f) {
+    if (lo >= hi) return;
+    IVec<D> c = GridShape<D>::unflat(r, lo * r[0]);
+    for (Index row = lo; row < hi; ++row, GridShape<D>::next_row(r, c)) f(row, static_cast<const IVec<D>&>(c));
+}
 
 // A scalar per cell.
 template <int D, class T = Real> struct CellField {

@@ -319,30 +319,29 @@ template <int D> void MultigridPreconditioner<D>::restrict_to(const Level& f, co
     for (int round = 0; round < 3; ++round) {
         team_for((slabs - round + 2) / 3, f.solo, [&](Index m) {
             const int K = round + 3 * int(m);
-            for (int qz = 2 * K; qz < std::min(2 * K + 2, f.res[top]); ++qz)
-                for (Index rr = 0; rr < rows_per_slab; ++rr) {
-                    const Index row = Index(qz) * rows_per_slab + rr;
-                    const auto [lo, hi] = f.span[size_t(row)];
-                    if (lo >= hi) continue;
-                    const Index base = row * nx;
-                    const CoarseRows<D> cr(GridShape<D>::unflat(f.res, base), c.res, c.stride);
-                    for (int x = lo; x < hi; ++x) {
-                        const Index i = base + x;
-                        const float r = f.r[size_t(i)];
-                        if (r == 0 || !f.active[size_t(i)]) continue;
-                        const auto [own0, nb0] = coarse_x(x, c.res[0]);
-                        float w_own[D], w_far[D];
-                        for (int a = 0; a < D; ++a) {
-                            w_far[a] = f.wfar[size_t(a)][size_t(i)];
-                            w_own[a] = 1 - w_far[a];
-                        }
-                        for (int k = 0; k < DimTraits<D>::n_corners; ++k) {
-                            float w = r;
-                            for (int a = 0; a < D; ++a) w *= ((k >> a) & 1) ? w_far[a] : w_own[a];
-                            cb[cr.rows[size_t(k >> 1)] + ((k & 1) ? nb0 : own0)] += w;
-                        }
+            const Index first = Index(2 * K) * rows_per_slab, last = Index(std::min(2 * K + 2, f.res[top])) * rows_per_slab;
+            for_rows<D>(f.res, first, last, [&](Index row, const IVec<D>& q) {
+                const auto [lo, hi] = f.span[size_t(row)];
+                if (lo >= hi) return;
+                const Index base = row * nx;
+                const CoarseRows<D> cr(q, c.res, c.stride);
+                for (int x = lo; x < hi; ++x) {
+                    const Index i = base + x;
+                    const float r = f.r[size_t(i)];
+                    if (r == 0 || !f.active[size_t(i)]) continue;
+                    const auto [own0, nb0] = coarse_x(x, c.res[0]);
+                    float w_own[D], w_far[D];
+                    for (int a = 0; a < D; ++a) {
+                        w_far[a] = f.wfar[size_t(a)][size_t(i)];
+                        w_own[a] = 1 - w_far[a];
+                    }
+                    for (int k = 0; k < DimTraits<D>::n_corners; ++k) {
+                        float w = r;
+                        for (int a = 0; a < D; ++a) w *= ((k >> a) & 1) ? w_far[a] : w_own[a];
+                        cb[cr.rows[size_t(k >> 1)] + ((k & 1) ? nb0 : own0)] += w;
                     }
                 }
+            });
         });
     }
     // Inactive coarse cells carry no unknown (prolong_add reads x = 0 there): their b stays 0.

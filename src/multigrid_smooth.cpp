@@ -105,8 +105,9 @@ template <int D> void MultigridPreconditioner<D>::smooth(const Level& L, int col
 // a plane of rows in 3D).
 template <int D> void MultigridPreconditioner<D>::smooth_slab(const Level& L, int k, int color) const {
     const Index rows = L.stride[size_t(D - 1)] / L.res[0];
-    for (Index row = Index(k) * rows; row < Index(k + 1) * rows; ++row)
-        smooth_row(L, row, GridShape<D>::unflat(L.res, row * L.res[0]), color);
+    IVec<D> c = IVec<D>::Zero();
+    c[D - 1] = k;
+    for (Index row = Index(k) * rows; row < Index(k + 1) * rows; ++row, GridShape<D>::next_row(L.res, c)) smooth_row(L, row, c, color);
 }
 
 // `half` half-sweeps, colours alternating from `color`: as a wavefront over the slabs

@@ -84,9 +84,13 @@ inline float* row_scratch(int n) {
 template <int D, class F> void for_each_row(const IVec<D>& res, bool solo, F&& f) {
     Index rows = 1;
     for (int a = 1; a < D; ++a) rows *= res[a];
-    team_for(rows, solo, [&](Index row) {
-        f(row, GridShape<D>::unflat(res, row * res[0]));  // the row's first cell
-    });
+    if (solo) {
+        for_rows<D>(res, 0, rows, f);
+        return;
+    }
+    const auto [lo, hi] = my_static_share(rows);  // the rows an `omp for` would give this thread
+    for_rows<D>(res, lo, hi, f);
+#pragma omp barrier
 }
 
 // The calling thread's share of the team (1 and 0 when the level is solo).
@@ -120,7 +124,7 @@ void band_rows(const IVec<D>& res, const std::vector<int>& bands, bool solo, F&&
     const auto [threads, t] = team_size_and_rank(solo);
     const auto [a, b] = band_of(bands, res[D - 1], t, threads, nullptr);
     const Index rows_per_slab = GridShape<D>::count(res) / res[D - 1] / res[0];
-    for (Index row = a * rows_per_slab; row < b * rows_per_slab; ++row) f(row, GridShape<D>::unflat(res, row * res[0]));
+    for_rows<D>(res, a * rows_per_slab, b * rows_per_slab, f);
     if (threads > 1) {
 #pragma omp barrier
     }

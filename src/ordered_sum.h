@@ -46,6 +46,15 @@ inline std::pair<Index, Index> static_share(Index n, int threads, int t) {
     return {lo, lo + q + (t < r ? 1 : 0)};
 }
 
+// The calling thread's static_share of [0, n) in its team (all of it outside a parallel region).
+inline std::pair<Index, Index> my_static_share(Index n) {
+#ifdef _OPENMP
+    return static_share(n, omp_get_num_threads(), omp_get_thread_num());
+#else
+    return {0, n};
+#endif
+}
+
 // The same sums over the cells of the rows' spans only (rows of nx cells; row k's terms lie in
 // [k nx + spans[k].first, k nx + spans[k].second)), for terms that are zero elsewhere: each thread
 // takes its static share of [0, n) and skips the rest of it, so every share adds the same nonzero

@@ -392,19 +392,21 @@ template <int D> void PoissonSystem<D>::apply(const std::vector<Real>& x, std::v
     std::array<Index, D> stride{};
     for (int a = 0; a < D; ++a) stride[size_t(a)] = a == 0 ? 1 : stride[size_t(a - 1)] * g.res[a - 1];
     const Index rows = Index(span_.size());
-#pragma omp parallel for schedule(static)
-    for (Index row = 0; row < rows; ++row) {
-        const IVec<D> c = GridShape<D>::unflat(g.res, row * nx);  // the row's first cell
-        const Index base = row * nx;
-        const auto [lo, hi] = span_[size_t(row)];
-        Real* yr = y.data() + base;
-        std::fill(yr, yr + lo, Real(0));
-        std::fill(yr + std::max(lo, hi), yr + nx, Real(0));
-        if (lo >= hi) continue;
-        neighbour_sum_row<Real, D>(up_, stride, g.res, c, base, lo, hi, x.data(), yr);
-        const Real* d = diag_.data() + base;
-        const Real* xr = x.data() + base;
-        for (int i = lo; i < hi; ++i) yr[i] += d[i] * xr[i];
+#pragma omp parallel
+    {
+        const auto [r0, r1] = my_static_share(rows);
+        for_rows<D>(g.res, r0, r1, [&](Index row, const IVec<D>& c) {
+            const Index base = row * nx;
+            const auto [lo, hi] = span_[size_t(row)];
+            Real* yr = y.data() + base;
+            std::fill(yr, yr + lo, Real(0));
+            std::fill(yr + std::max(lo, hi), yr + nx, Real(0));
+            if (lo >= hi) return;
+            neighbour_sum_row<Real, D>(up_, stride, g.res, c, base, lo, hi, x.data(), yr);
+            const Real* d = diag_.data() + base;
+            const Real* xr = x.data() + base;
+            for (int i = lo; i < hi; ++i) yr[i] += d[i] * xr[i];
+        });
     }
 }
 
@@ -443,22 +445,24 @@ template <int D> Real PoissonSystem<D>::max_divergence(const FaceField<D>& u) co
         fstride[size_t(a)] = GridShape<D>::stride(fres[size_t(a)], a);
     }
     Real m = 0;
-#pragma omp parallel for reduction(max : m) schedule(static)
-    for (Index row = 0; row < g.n_cells() / nx; ++row) {
-        const IVec<D> c = GridShape<D>::unflat(g.res, row * nx);  // the row's first cell
-        std::array<Index, D> f0;  // the face below it along each axis; x adds 1 in every face grid
-        for (int a = 0; a < D; ++a) f0[size_t(a)] = GridShape<D>::flat(fres[size_t(a)], c);
-        const auto [lo, hi] = span_[size_t(row)];
-        for (int x = lo; x < hi; ++x) {
-            if (!unknown_[size_t(row * nx + x)]) continue;
-            Real div = 0;
-            for (int a = 0; a < D; ++a) {
-                const std::vector<Real>& ua = u.u[size_t(a)];
-                const Index f_lo = f0[size_t(a)] + x;
-                div += ua[size_t(f_lo + fstride[size_t(a)])] - ua[size_t(f_lo)];
+#pragma omp parallel reduction(max : m)
+    {
+        const auto [r0, r1] = my_static_share(g.n_cells() / nx);
+        for_rows<D>(g.res, r0, r1, [&](Index row, const IVec<D>& c) {
+            std::array<Index, D> f0;  // the face below it along each axis; x adds 1 in every face grid
+            for (int a = 0; a < D; ++a) f0[size_t(a)] = GridShape<D>::flat(fres[size_t(a)], c);
+            const auto [lo, hi] = span_[size_t(row)];
+            for (int x = lo; x < hi; ++x) {
+                if (!unknown_[size_t(row * nx + x)]) continue;
+                Real div = 0;
+                for (int a = 0; a < D; ++a) {
+                    const std::vector<Real>& ua = u.u[size_t(a)];
+                    const Index f_lo = f0[size_t(a)] + x;
+                    div += ua[size_t(f_lo + fstride[size_t(a)])] - ua[size_t(f_lo)];
+                }
+                m = std::max(m, std::abs(div));
             }
-            m = std::max(m, std::abs(div));
-        }
+        });
     }
     return m / g.h;
 }
