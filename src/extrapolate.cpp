@@ -2,12 +2,21 @@
 #include "extrapolate.h"
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <utility>
 
 namespace aq {
 
 namespace {
+
+inline bool same_bits(Real p, Real q) {
+    std::uint64_t a, b;
+    std::memcpy(&a, &p, sizeof a);
+    std::memcpy(&b, &q, sizeof b);
+    return a == b;
+}
 
 // phi at face c of axis a: the mean of the two cells (the one cell at a domain side).
 template <int D> inline Real phi_at_face(const CellField<D>& phi, int a, const IVec<D>& c) {
@@ -19,15 +28,21 @@ template <int D> inline Real phi_at_face(const CellField<D>& phi, int a, const I
 
 // The faces of one axis to fill (not given, phi below the band), in rows along x of the box
 // that holds them: row r (flat over the box's other axes) has the faces start[r] .. start[r+1],
-// ascending in x. Each keeps its face index, its phi and its 2D neighbours' (index -1 beyond
-// the domain): phi does not change during the sweeps, so it is read from the grid only once.
+// ascending in x. phi does not change during the sweeps, and neither do the given faces, so each
+// face keeps, along each axis b, the neighbours its update can take (nearer the liquid, and given
+// or to be filled: the others are never known), the preferred first, with their weights; a given
+// one with its value, one to fill by its place in this list (32 bits: a list of 2^31 faces would
+// need hundreds of GB). A sweep reads only these lists and the known flags and values of the
+// faces to fill, kept in list order, not the whole grid's: at 128^3 it was bound by those reads.
 template <int D> struct FillRows {
+    static constexpr std::int32_t k_none = -1, k_given = -2;
     IVec<D> lo, box;
     std::vector<Index> start;
     std::vector<Index> face;
-    std::vector<Real> phi;
-    std::vector<std::array<Index, 2 * D>> nb;
-    std::vector<std::array<Real, 2 * D>> nb_phi;
+    // Along axis b, slots 2b and 2b + 1: the neighbour (a place in this list, k_given, or k_none),
+    // the weight phi_face - phi_neighbour, and a given neighbour's value.
+    std::vector<std::array<std::int32_t, 2 * D>> cand;
+    std::vector<std::array<Real, 2 * D>> weight, given_u;
     bool empty() const { return face.empty(); }
 };
 
@@ -58,8 +73,8 @@ template <int D, class Take> std::pair<IVec<D>, IVec<D>> box_where(const IVec<D>
 template <int D> bool box_empty(const std::pair<IVec<D>, IVec<D>>& box) { return (box.second.array() < box.first.array()).any(); }
 
 template <int D>
-FillRows<D> fill_rows(const CellField<D>& phi, int a, const std::vector<char>& given, Real band,
-                      const std::pair<IVec<D>, IVec<D>>& near) {
+FillRows<D> fill_rows(const CellField<D>& phi, int a, const std::vector<char>& given, const std::vector<Real>& ua,
+                      Real band, const std::pair<IVec<D>, IVec<D>>& near) {
     const GridShape<D>& g = phi.shape;
     const IVec<D> fr = g.face_res(a);
     std::vector<char> to_fill(given.size());
@@ -80,7 +95,7 @@ FillRows<D> fill_rows(const CellField<D>& phi, int a, const std::vector<char>& g
     const IVec<D> hi = fill_box.second;
     rows.box = hi - rows.lo + IVec<D>::Ones();
     // The rows of the box are independent: count each row's faces, place the rows by a prefix
-    // sum, then fill them, both in parallel.
+    // sum, then list them, then their neighbours, each in parallel.
     IVec<D> row_grid = rows.box;
     row_grid[0] = 1;
     const Index n_rows = GridShape<D>::count(row_grid);
@@ -98,27 +113,66 @@ FillRows<D> fill_rows(const CellField<D>& phi, int a, const std::vector<char>& g
     for (Index r = 0; r < n_rows; ++r) rows.start[size_t(r) + 1] += rows.start[size_t(r)];
     const size_t n_fill = size_t(rows.start.back());
     rows.face.resize(n_fill);
-    rows.phi.resize(n_fill);
-    rows.nb.resize(n_fill);
-    rows.nb_phi.resize(n_fill);
+    rows.cand.resize(n_fill);
+    rows.weight.resize(n_fill);
+    rows.given_u.resize(n_fill);
     for_each_point<D>(row_grid, [&](const IVec<D>& rc, Index r) {
         Index k = rows.start[size_t(r)];
         const Index i0 = row_start_face(rc);
+        for (int x = 0; x < nx; ++x)
+            if (to_fill[size_t(i0 + x)]) rows.face[size_t(k++)] = i0 + x;
+    });
+    // The place in the list of face f (to fill) at box point n: a search of its row.
+    auto place_of = [&](IVec<D> n, Index f) {
+        n -= rows.lo;
+        n[0] = 0;
+        const Index r = GridShape<D>::flat(row_grid, n);
+        const auto first = rows.face.begin() + rows.start[size_t(r)], last = rows.face.begin() + rows.start[size_t(r) + 1];
+        return std::int32_t(std::lower_bound(first, last, f) - rows.face.begin());
+    };
+    for_each_point<D>(row_grid, [&](const IVec<D>& rc, Index r) {
         IVec<D> c = rc + rows.lo;
-        for (int x = 0; x < nx; ++x) {
-            if (!to_fill[size_t(i0 + x)]) continue;
-            c[0] = rows.lo[0] + x;
-            for (int b = 0; b < D; ++b)
+        const Index i0 = row_start_face(rc);
+        for (Index k = rows.start[size_t(r)]; k < rows.start[size_t(r) + 1]; ++k) {
+            c[0] = rows.lo[0] + int(rows.face[size_t(k)] - i0);
+            const Real pi = phi_at_face(phi, a, c);
+            for (int b = 0; b < D; ++b) {
+                // The neighbours along b the update can take (strictly nearer the liquid, so never
+                // a NaN, and ever known), the one of smaller phi first, the lower on a tie: the
+                // one the update's upwinding would choose among the known ones.
+                IVec<D> n[2];
+                Index j[2] = {-1, -1};
+                Real pj[2] = {0, 0};
+                int m = 0;
                 for (int s = 0; s < 2; ++s) {
-                    IVec<D> n = c;
-                    n[b] += s == 0 ? -1 : 1;
-                    const bool in = n[b] >= 0 && n[b] < fr[b];
-                    rows.nb[size_t(k)][size_t(2 * b + s)] = in ? GridShape<D>::flat(fr, n) : -1;
-                    rows.nb_phi[size_t(k)][size_t(2 * b + s)] = in ? phi_at_face(phi, a, n) : 0;
+                    n[m] = c;
+                    n[m][b] += s == 0 ? -1 : 1;
+                    if (n[m][b] < 0 || n[m][b] >= fr[b]) continue;
+                    const Index f = GridShape<D>::flat(fr, n[m]);
+                    const Real p = phi_at_face(phi, a, n[m]);
+                    if (!(p < pi) || !(given[size_t(f)] || to_fill[size_t(f)])) continue;
+                    j[m] = f;
+                    pj[m++] = p;
                 }
-            rows.face[size_t(k)] = i0 + x;
-            rows.phi[size_t(k)] = phi_at_face(phi, a, c);
-            ++k;
+                if (m == 2 && pj[1] < pj[0]) {
+                    std::swap(n[0], n[1]);
+                    std::swap(j[0], j[1]);
+                    std::swap(pj[0], pj[1]);
+                }
+                for (int t = 0; t < 2; ++t) {
+                    const size_t slot = size_t(2 * b + t);
+                    std::int32_t& cand = rows.cand[size_t(k)][slot];
+                    rows.weight[size_t(k)][slot] = pi - pj[t];  // the update's w (unused for none)
+                    rows.given_u[size_t(k)][slot] = 0;
+                    if (t >= m) cand = FillRows<D>::k_none;
+                    else if (given[size_t(j[t])]) {
+                        cand = FillRows<D>::k_given;
+                        rows.given_u[size_t(k)][slot] = ua[size_t(j[t])];
+                    } else {
+                        cand = place_of(n[t], j[t]);
+                    }
+                }
+            }
         }
     });
     return rows;
@@ -144,51 +198,62 @@ void extrapolate_faces(FaceField<D>& u, const CellField<D>& phi, std::array<std:
     std::array<FillRows<D>, D> rows;
     // The box of the cells with phi < band.
     const auto near = box_where<D>(IVec<D>::Zero(), IVec<D>(g.res - IVec<D>::Ones()), [&](const IVec<D>& c) { return phi(c) < band; });
-    for (int a = 0; a < D; ++a) rows[size_t(a)] = fill_rows(phi, a, valid[a], band, near);
+    for (int a = 0; a < D; ++a) rows[size_t(a)] = fill_rows(phi, a, valid[a], u.u[a], band, near);
     // The axes are independent (each reads and writes its own faces), so they run in parallel;
     // the sweeps within one stay serial and in order, and the result is the same on any count.
 #pragma omp parallel for schedule(dynamic, 1)
     for (int a = 0; a < D; ++a) {
         const FillRows<D>& fill = rows[size_t(a)];
         if (fill.empty()) continue;
-        std::vector<char>& known = valid[a];
-        std::vector<Real>& ua = u.u[a];
-        // Upwind along each axis b: the known neighbour with the smaller phi, weighted by how
-        // much nearer the liquid it is.
+        // The faces' known flags and values during the sweeps, in list order (FillRows); none is
+        // known before (it is not given), and a value is read only once known.
+        const size_t n_fill = fill.face.size();
+        std::vector<char> known(n_fill, 0);
+        std::vector<Real> value(n_fill, 0);
+        bool changed = true;  // by the last sweep: a face's value, or a face became known
+        // Upwinding: along each axis the known neighbour of smaller phi, if nearer the liquid
+        // than the face, weighted by how much nearer: the first known of its candidates.
         auto update = [&](Index k) {
-            const Real pi = fill.phi[size_t(k)];
-            const std::array<Index, 2 * D>& nb = fill.nb[size_t(k)];
-            const std::array<Real, 2 * D>& nb_phi = fill.nb_phi[size_t(k)];
+            const std::array<std::int32_t, 2 * D>& cand = fill.cand[size_t(k)];
             Real sum_w = 0, sum_wu = 0;
-            for (int b = 0; b < D; ++b) {
-                Real best = std::numeric_limits<Real>::max();
-                Index j_best = -1;
-                for (int s = 0; s < 2; ++s) {
-                    const Index j = nb[size_t(2 * b + s)];
-                    if (j < 0 || !known[size_t(j)]) continue;
-                    if (nb_phi[size_t(2 * b + s)] < best) { best = nb_phi[size_t(2 * b + s)]; j_best = j; }
+            for (int b = 0; b < D; ++b)
+                for (int t = 0; t < 2; ++t) {
+                    const size_t slot = size_t(2 * b + t);
+                    const std::int32_t j = cand[slot];
+                    if (j == FillRows<D>::k_none) break;
+                    if (j >= 0 && !known[size_t(j)]) continue;
+                    const Real w = fill.weight[size_t(k)][slot];
+                    sum_w += w;
+                    sum_wu += w * (j >= 0 ? value[size_t(j)] : fill.given_u[size_t(k)][slot]);
+                    break;
                 }
-                if (j_best < 0 || !(best < pi)) continue;
-                const Real w = pi - best;
-                sum_w += w;
-                sum_wu += w * ua[size_t(j_best)];
-            }
             if (sum_w > 0) {
-                const Index i = fill.face[size_t(k)];
-                ua[size_t(i)] = sum_wu / sum_w;
-                known[size_t(i)] = 1;
+                const Real v = sum_wu / sum_w;
+                changed = changed || !known[size_t(k)] || !same_bits(value[size_t(k)], v);
+                value[size_t(k)] = v;
+                known[size_t(k)] = 1;
             }
         };
         IVec<D> row_grid = fill.box;  // the box with its x axis collapsed
         row_grid[0] = 1;
-        for (int round = 0; round < n_rounds; ++round) {
-            for (int dirs = 0; dirs < DimTraits<D>::n_corners; ++dirs) {
+        // A sweep that changed nothing left a fixed point of every face's update: the sweeps still
+        // to come would rewrite each face with its own bits, so they are skipped (the same result).
+        for (int round = 0; round < n_rounds && changed; ++round) {
+            for (int dirs = 0; dirs < DimTraits<D>::n_corners && changed; ++dirs) {
+                changed = false;
                 const bool x_down = dirs & 1;
                 for_each_point_swept<D>(row_grid, dirs & ~1, [&](const IVec<D>&, Index r) {
                     const Index k0 = fill.start[size_t(r)], k1 = fill.start[size_t(r) + 1];
                     for (Index t = 0; t < k1 - k0; ++t) update(x_down ? k1 - 1 - t : k0 + t);
                 });
             }
+        }
+        std::vector<char>& valid_a = valid[a];
+        std::vector<Real>& ua = u.u[a];
+        for (size_t k = 0; k < n_fill; ++k) {
+            if (!known[k]) continue;  // never reached: the caller zeroes it
+            ua[size_t(fill.face[k])] = value[k];
+            valid_a[size_t(fill.face[k])] = 1;
         }
     }
 }
