@@ -471,13 +471,7 @@ namespace {
 // negative at any of them, 0 otherwise. Negative counts only if finite and far from underflow:
 // a weight times -inf at a clamped side is NaN, and a weight times a subnormal can round to -0,
 // either of which the samples would not count as inside.
-template <int D> int neighbourhood_sign(const CellField<D>& phi, const IVec<D>& c) {
-    const GridShape<D>& g = phi.shape;
-    IVec<D> lo, hi;
-    for (int a = 0; a < D; ++a) {
-        lo[a] = std::max(c[a] - 1, 0);
-        hi[a] = std::min(c[a] + 1, g.res[a] - 1);
-    }
+template <int D> int box_sign(const CellField<D>& phi, const IVec<D>& lo, const IVec<D>& hi) {
     int n_neg = 0, n_not = 0, n = 0;
     for_each_in_box<D>(lo, hi, [&](const IVec<D>& q) {
         const Real v = phi(q);
@@ -486,6 +480,57 @@ template <int D> int neighbourhood_sign(const CellField<D>& phi, const IVec<D>& 
         ++n;
     });
     return n_neg == n ? -1 : n_not == n ? 1 : 0;
+}
+
+template <int D> int neighbourhood_sign(const CellField<D>& phi, const IVec<D>& c) {
+    const GridShape<D>& g = phi.shape;
+    IVec<D> lo, hi;
+    for (int a = 0; a < D; ++a) {
+        lo[a] = std::max(c[a] - 1, 0);
+        hi[a] = std::min(c[a] + 1, g.res[a] - 1);
+    }
+    return box_sign(phi, lo, hi);
+}
+
+// The sub-samples of a cell (overlap: n_sub^D of them, n_sub = 4) fall in 2^D octants, and the
+// samples of one octant interpolate the same 2^D cells: along each axis, the lower half's (at
+// c - 3/8 and c - 1/8 cells in index space) the cells c - 1 and c, the upper half's c and c + 1,
+// as locate_axis clamps them at the grid's sides. box_sign of those cells is each octant's sign,
+// for the reason neighbourhood_sign's is the cell's: octant o's, bit a of o telling the upper half.
+template <int D> void octant_signs(const CellField<D>& phi, const IVec<D>& c, int* sign) {
+    const GridShape<D>& g = phi.shape;
+    for (int o = 0; o < DimTraits<D>::n_corners; ++o) {
+        IVec<D> lo, hi;
+        for (int a = 0; a < D; ++a) {
+            const int r = g.res[a];
+            lo[a] = std::min(std::max(c[a] - 1 + ((o >> a) & 1), 0), std::max(r - 2, 0));  // locate_axis's base
+            hi[a] = std::min(lo[a] + 1, r - 1);
+        }
+        sign[o] = box_sign(phi, lo, hi);
+    }
+}
+
+// The samples of the octants of sign 0 (octant_signs) are interpolated, the others take their
+// octant's sign: inside[k] for sample k of x.
+template <int D, int N> void sample_signs(const CellField<D>& phi, const IVec<D>& c, int cell_sign, const Vec<D>* x,
+                                          const int* octant, bool* inside) {
+    if (cell_sign != 0) {
+        for (int k = 0; k < N; ++k) inside[k] = cell_sign < 0;
+        return;
+    }
+    int sign[DimTraits<D>::n_corners];
+    octant_signs(phi, c, sign);
+    Vec<D> xs[N];
+    int n = 0;
+    for (int k = 0; k < N; ++k)
+        if (sign[octant[k]] == 0) xs[n++] = x[k];
+    Real v[N];
+    sample_cells(phi, xs, v, n);
+    n = 0;
+    for (int k = 0; k < N; ++k) {
+        const int s = sign[octant[k]];
+        inside[k] = s != 0 ? s < 0 : v[n++] < 0;
+    }
 }
 
 }  // namespace
@@ -513,20 +558,26 @@ template <int D> Overlap overlap(const CellField<D>& phi, const CellField<D>* ph
         const int sb = phi_target ? neighbourhood_sign(*phi_target, c) : 1;
         // The samples of a field that is not of one sign, as one batch (interpolate.h: the same
         // bits as sample(), four at a time where the processor has AVX2).
+        // Within a cell of sign 0, only the samples of the octants of sign 0 (sample_signs).
         Vec<D> x[n_samples];
+        int octant[n_samples];
         for (int k = 0; k < n_samples; ++k) {
             x[k] = lo;
+            octant[k] = 0;
             int rest = k;
-            for (int a = 0; a < D; ++a) { x[k][a] += (rest % n_sub + 0.5) * g.h / n_sub; rest /= n_sub; }
+            for (int a = 0; a < D; ++a) {
+                x[k][a] += (rest % n_sub + 0.5) * g.h / n_sub;
+                octant[k] |= (rest % n_sub >= n_sub / 2) << a;
+                rest /= n_sub;
+            }
         }
-        Real va[n_samples], vb[n_samples];
-        if (sa == 0) sample_cells(phi, x, va, n_samples);
-        if (sb == 0) sample_cells(*phi_target, x, vb, n_samples);
+        bool ia[n_samples], ib[n_samples];
+        sample_signs<D, n_samples>(phi, c, sa, x, octant, ia);
+        if (phi_target) sample_signs<D, n_samples>(*phi_target, c, sb, x, octant, ib);
+        else std::fill_n(ib, n_samples, false);
         int na = 0, nb = 0, nab = 0;
         for (int k = 0; k < n_samples; ++k) {
-            const bool ia = sa != 0 ? sa < 0 : va[k] < 0;
-            const bool ib = sb != 0 ? sb < 0 : vb[k] < 0;
-            na += ia; nb += ib; nab += ia && ib;
+            na += ia[k]; nb += ib[k]; nab += ia[k] && ib[k];
         }
         v[0] += cell * na / n_samples; v[1] += cell * nb / n_samples; v[2] += cell * nab / n_samples;
     });
