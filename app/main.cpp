@@ -14,6 +14,9 @@
 #endif
 
 #include <unistd.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include <cstdio>
 #include <string>
@@ -52,6 +55,19 @@ void set_threads(int threads) {
 #endif
 }
 
+// A step allocates and frees arrays of megabytes (a 128^3 grid's masks and lists). glibc gives an
+// array above its mmap threshold fresh pages from the kernel, and hands freed heap memory back
+// beyond its trim threshold, so each step paid the page faults and zeroing of its scratch again:
+// in a virtual machine that was most of the velocity extrapolation's time at 128^3 (81 -> 15 ms;
+// docs/performance.md). Keeping arrays below 32 MB in the heap, and the heap's free memory,
+// reuses the same pages from step to step. The results are the same bits.
+void keep_freed_memory() {
+#if defined(__GLIBC__)
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
+}
+
 RunOptions run_options(const SceneConfig& scene, const std::string& out, bool quiet) {
     RunOptions options;
     options.out_dir = out.empty() ? "out/" + scene.name : out;
@@ -63,6 +79,7 @@ RunOptions run_options(const SceneConfig& scene, const std::string& out, bool qu
 }  // namespace
 
 int main(int argc, char** argv) {
+    keep_freed_memory();
     CLI::App app{"aquaform: a liquid-simulation sandbox (level sets, ghost-fluid pressure, shape control)",
                  "aquaform"};
     app.set_version_flag("--version", std::string("aquaform ") + AQ_VERSION);
