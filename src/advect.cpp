@@ -3,6 +3,7 @@
 
 #include "big_array.h"
 #include "interpolate.h"
+#include "row_spans.h"
 
 #include <algorithm>
 #include <cmath>
@@ -72,16 +73,23 @@ template <int D> Vec<D> velocity_at_face(const FaceField<D>& u, int a, const IVe
 // (midpoints, their velocities, the samples): the processor overlaps the samples' memory reads,
 // as it cannot within one back-trace's chain (docs/performance.md).
 constexpr int k_run = 32;
-template <int D, class F> void for_each_run(const IVec<D>& r, F&& f) {
+// The same for runs within [x0, x1) of each row only, range(row, c) giving them (c: the row's
+// first point).
+template <int D, class Range, class F> void for_each_run_within(const IVec<D>& r, Range&& range, F&& f) {
     const Index rows = GridShape<D>::count(r) / r[0];
 #pragma omp parallel for schedule(static)
     for (Index row = 0; row < rows; ++row) {
         IVec<D> c = GridShape<D>::unflat(r, row * r[0]);  // the row's first point
-        for (int x = 0; x < r[0]; x += k_run) {
+        const auto [x0, x1] = range(row, static_cast<const IVec<D>&>(c));
+        for (int x = x0; x < x1; x += k_run) {
             c[0] = x;
-            f(c, row * r[0] + x, std::min(k_run, r[0] - x));
+            f(c, row * r[0] + x, std::min(k_run, x1 - x));
         }
     }
+}
+
+template <int D, class F> void for_each_run(const IVec<D>& r, F&& f) {
+    for_each_run_within<D>(r, [&](Index, const IVec<D>&) { return std::pair<int, int>{0, r[0]}; }, f);
 }
 
 // The cells whose clamped cubic sample after a back-trace of dt is their own value, exactly:
@@ -169,9 +177,15 @@ void advect_velocity(const FaceField<D>& u, Real dt, bool cubic, FaceField<D>& u
     const GridShape<D>& g = u.shape;
     u_new.shape = g;  // storage kept from an earlier call is reused (the faces not advected are 0)
     for (int a = 0; a < D; ++a) assign_large(u_new.u[a], size_t(g.n_faces(a)), Real(0));
+    // Only the faces of each row that can be near the liquid are looked at (row_spans.h).
+    const std::vector<std::pair<int, int>> spans = near_phi ? cell_row_spans(*near_phi, band) : std::vector<std::pair<int, int>>{};
     for (int a = 0; a < D; ++a) {
+        const IVec<D> fr = g.face_res(a);
+        auto range = [&](Index row, const IVec<D>& c) {
+            return near_phi ? face_row_range<D>(g.res, spans, a, row, c) : std::pair<int, int>{0, fr[0]};
+        };
         // trace_back_from's midpoint rule, a run at a time (for_each_run).
-        for_each_run<D>(g.face_res(a), [&](IVec<D> c, Index i0, int m) {
+        for_each_run_within<D>(fr, range, [&](IVec<D> c, Index i0, int m) {
             Vec<D> x[k_run], mid[k_run], v[k_run];
             std::fill_n(mid, k_run, Vec<D>::Zero());  // the first n are set below; GCC cannot tell
             Index face[k_run];

@@ -416,18 +416,43 @@ template <int D> Index PoissonSystem<D>::span_cells() const {
     return n;
 }
 
+// Only a face beside an unknown has a weight (both assemblies), so the faces are visited from the
+// unknowns, row by row over the spans: each cell's lower face along each axis, and its upper
+// face when the cell above is no unknown (or beyond the grid). Every such face once, by the
+// thread of its row; the air of a free surface (7/8 of the dam break's faces at 128^3) is skipped.
 template <int D> void PoissonSystem<D>::update_velocity(const std::vector<Real>& p, Real dt, FaceField<D>& u) const {
     const GridShape<D>& g = grid_;
+    const int nx = g.res[0];
+    std::array<IVec<D>, D> fres;
+    std::array<Index, D> fstride, cstride;
     for (int a = 0; a < D; ++a) {
-        for_each_face(g, a, [&](const IVec<D>& c, Index f) {
-            const Real w = w_[a][size_t(f)];
-            if (w == 0) return;
-            Index lo, hi;
-            bool has_lo, has_hi;
-            face_cells<D>(g.res, a, c, lo, hi, has_lo, has_hi);
-            const Real p_hi = has_hi && unknown_[size_t(hi)] ? p[size_t(hi)] : 0;
-            const Real p_lo = has_lo && unknown_[size_t(lo)] ? p[size_t(lo)] : 0;
-            u.u[a][size_t(f)] -= dt * w * (p_hi - p_lo - jump_[a][size_t(f)]);
+        fres[size_t(a)] = g.face_res(a);
+        fstride[size_t(a)] = GridShape<D>::stride(fres[size_t(a)], a);
+        cstride[size_t(a)] = GridShape<D>::stride(g.res, a);
+    }
+    auto update = [&](int a, Index f, Index lo, bool has_lo, Index hi, bool has_hi) {
+        const Real w = w_[a][size_t(f)];
+        if (w == 0) return;
+        const Real p_hi = has_hi && unknown_[size_t(hi)] ? p[size_t(hi)] : 0;
+        const Real p_lo = has_lo && unknown_[size_t(lo)] ? p[size_t(lo)] : 0;
+        u.u[a][size_t(f)] -= dt * w * (p_hi - p_lo - jump_[a][size_t(f)]);
+    };
+#pragma omp parallel
+    {
+        const auto [r0, r1] = my_static_share(g.n_cells() / nx);
+        for_rows<D>(g.res, r0, r1, [&](Index row, const IVec<D>& c) {
+            const auto [lo, hi] = span_[size_t(row)];
+            for (int a = 0; a < D; ++a) {
+                const Index f0 = GridShape<D>::flat(fres[size_t(a)], c), st = cstride[size_t(a)];
+                for (int x = lo; x < hi; ++x) {
+                    const Index i = row * nx + x;
+                    if (!unknown_[size_t(i)]) continue;
+                    const int ca = a == 0 ? x : c[a];
+                    update(a, f0 + x, i - st, ca > 0, i, true);  // the lower face
+                    const bool above = ca + 1 < g.res[a];
+                    if (!above || !unknown_[size_t(i + st)]) update(a, f0 + x + fstride[size_t(a)], i, true, i + st, above);
+                }
+            }
         });
     }
 }

@@ -1,0 +1,53 @@
+// Where the cells below a threshold lie, row by row, and which faces can touch them: for the
+// loops over faces near the liquid, which skip the rest of each row of the face grid instead of
+// testing its faces one by one (docs/performance.md).
+#pragma once
+#include "grid.h"
+
+#include <algorithm>
+#include <utility>
+#include <vector>
+
+namespace aq {
+
+// Per row of cells along x, the range [lo, hi) that holds its cells with phi < threshold (lo = hi:
+// none).
+template <int D> std::vector<std::pair<int, int>> cell_row_spans(const CellField<D>& phi, Real threshold) {
+    const int nx = phi.shape.res[0];
+    const Index rows = phi.shape.n_cells() / nx;
+    std::vector<std::pair<int, int>> span(size_t(rows), {0, 0});
+#pragma omp parallel for schedule(static)
+    for (Index row = 0; row < rows; ++row) {
+        const Real* p = phi.data.data() + row * nx;
+        int lo = 0, hi = nx;
+        while (lo < nx && !(p[lo] < threshold)) ++lo;
+        while (hi > lo && !(p[hi - 1] < threshold)) --hi;
+        span[size_t(row)] = {lo, hi};
+    }
+    return span;
+}
+
+// The range [x0, x1) of the row of axis-a faces whose first face is c (c[0] = 0; row: its index
+// among the face grid's rows) that holds every face with a cell in cell_row_spans: a face of
+// axis 0 lies between cells x - 1 and x of one row of cells, any other between two rows.
+template <int D>
+std::pair<int, int> face_row_range(const IVec<D>& res, const std::vector<std::pair<int, int>>& spans, int a, Index row,
+                                   const IVec<D>& c) {
+    if (a == 0) {
+        const auto [lo, hi] = spans[size_t(row)];
+        return lo < hi ? std::pair<int, int>{lo, hi + 1} : std::pair<int, int>{0, 0};
+    }
+    int lo = res[0], hi = 0;
+    for (int side = 0; side < 2; ++side) {  // the rows of cells below and above the faces along a
+        IVec<D> cell = c;
+        cell[a] -= 1 - side;
+        if (cell[a] < 0 || cell[a] >= res[a]) continue;
+        const auto [l, h] = spans[size_t(GridShape<D>::flat(res, cell) / res[0])];
+        if (l >= h) continue;
+        lo = std::min(lo, l);
+        hi = std::max(hi, h);
+    }
+    return lo < hi ? std::pair<int, int>{lo, hi} : std::pair<int, int>{0, 0};
+}
+
+}  // namespace aq
