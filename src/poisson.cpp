@@ -3,6 +3,7 @@
 
 #include "big_array.h"
 #include "ordered_sum.h"
+#include "row_spans.h"
 #include "stencil_row.h"
 
 #include <algorithm>
@@ -11,22 +12,59 @@
 namespace aq {
 
 
+// On the grid of the last assembly, only what that assembly wrote is cleared: a face's weight,
+// jump and coupling are set only beside an unknown, a cell's diagonal, right side, couplings and
+// component only at an unknown, so outside the last spans (and their faces: row_spans.h) every
+// entry is zero already. unknown_ is written whole by each assembly. A free surface's air, 7/8
+// of the dam break's cells at 128^3, is not touched twice a step.
 template <int D> void PoissonSystem<D>::reset(const GridShape<D>& grid) {
-    grid_ = grid;
-    for (int a = 0; a < D; ++a) {
-        const size_t nf = size_t(grid.n_faces(a));
-        assign_large(w_[a], nf, Real(0));
-        assign_large(jump_[a], nf, Real(0));
-        assign_large(couple_[a], nf, Real(0));
-    }
     const size_t nc = size_t(grid.n_cells());
-    assign_large(diag_, nc, Real(0));
-    assign_large(b_, nc, Real(0));
-    assign_large(unknown_, nc, char(0));
-    assign_large(component_, nc, -1);
+    const bool same_grid = grid.res == grid_.res && diag_.size() == nc && span_.size() == nc / size_t(grid.res[0]);
+    grid_ = grid;
+    if (same_grid) {
+        clear_last_assembly();
+    } else {
+        for (int a = 0; a < D; ++a) {
+            const size_t nf = size_t(grid.n_faces(a));
+            assign_large(w_[a], nf, Real(0));
+            assign_large(jump_[a], nf, Real(0));
+            assign_large(couple_[a], nf, Real(0));
+            assign_large(up_[a], nc, Real(0));
+        }
+        assign_large(diag_, nc, Real(0));
+        assign_large(b_, nc, Real(0));
+        assign_large(unknown_, nc, char(0));
+        assign_large(component_, nc, -1);
+    }
     if (singular_.size() == 1 && singular_[0].size() == nc) all_cells_.swap(singular_[0]);  // for the next such list
     singular_.clear();
     theta_clamps_ = 0;
+}
+
+template <int D> void PoissonSystem<D>::clear_last_assembly() {
+    const GridShape<D>& g = grid_;
+    const int nx = g.res[0];
+#pragma omp parallel
+    {
+        const auto [r0, r1] = my_static_share(Index(span_.size()));
+        for_rows<D>(g.res, r0, r1, [&](Index row, const IVec<D>&) {
+            const auto [lo, hi] = span_[size_t(row)];
+            for (Index i = row * nx + lo; i < row * nx + hi; ++i) {
+                diag_[size_t(i)] = b_[size_t(i)] = 0;
+                component_[size_t(i)] = -1;
+                for (int a = 0; a < D; ++a) up_[size_t(a)][size_t(i)] = 0;
+            }
+        });
+        for (int a = 0; a < D; ++a) {
+            const IVec<D> fr = g.face_res(a);
+            const auto [f0, f1] = my_static_share(GridShape<D>::count(fr) / fr[0]);
+            for_rows<D>(fr, f0, f1, [&](Index row, const IVec<D>& c) {
+                const auto [x0, x1] = face_row_range<D>(g.res, span_, a, row, c);
+                for (Index f = row * fr[0] + x0; f < row * fr[0] + x1; ++f)
+                    w_[size_t(a)][size_t(f)] = jump_[size_t(a)][size_t(f)] = couple_[size_t(a)][size_t(f)] = 0;
+            });
+        }
+    }
 }
 
 template <int D>
@@ -49,8 +87,11 @@ void PoissonSystem<D>::assemble_free_surface(const CellField<D>& phi, const Cell
     // two divisions a face (a division is several times a multiplication's cost, and the
     // assembly's loops were bound by them).
     const Real w_in = beta / h, couple_in = -beta / (h * h);
+    // A face with no liquid cell beside it keeps w = 0: each row of faces is looked at only where
+    // it can touch the liquid (row_spans.h).
+    const std::vector<std::pair<int, int>> liquid = cell_row_spans(phi, Real(0));
     for (int a = 0; a < D; ++a) {
-        for_each_face(g, a, [&](const IVec<D>& c_hi, Index f) {
+        for_each_face_near<D>(g.res, liquid, a, [&](const IVec<D>& c_hi, Index f) {
             Index lo, hi;
             bool lo_in, hi_in;
             face_cells<D>(g.res, a, c_hi, lo, hi, lo_in, hi_in);
@@ -171,47 +212,13 @@ void PoissonSystem<D>::assemble_two_phase(const CellField<D>& phi, const CellFie
 template <int D> void PoissonSystem<D>::finish(const FaceField<D>& u_star, Real dt) {
     const GridShape<D>& g = grid_;
     const Real h = g.h;
-    // Diagonal and right-hand side: (1/h) sum_f w_f (p_i - p_nb) = -div(u*)/dt - (1/h)(sum_lo w j - sum_hi w j).
-    std::vector<Real>& scale = scale_;  // reused: a fresh 16 MB array a step (128^3) costs its page faults
-    scale.resize(b_.size());
     std::array<IVec<D>, D> fres;
     std::array<Index, D> fstride;
     for (int a = 0; a < D; ++a) {
         fres[size_t(a)] = g.face_res(a);
         fstride[size_t(a)] = GridShape<D>::stride(fres[size_t(a)], a);
     }
-    // The scale of b's terms (rhs_scale: PCG's test for a right side that is round-off) is a
-    // magnitude, so it sums before it divides and multiplies by the reciprocals: four divisions
-    // a cell fewer in 2D, six in 3D, than term by term (they were most of this loop's time).
-    const Real inv_hdt = 1 / (h * dt), inv_h = 1 / h;
-    for_each_cell(g, [&](const IVec<D>& c, Index i) {
-        scale[size_t(i)] = 0;
-        if (!unknown_[size_t(i)]) return;
-        Real d = 0, div = 0, jt = 0, mag_u = 0, mag_j = 0;
-        for (int a = 0; a < D; ++a) {
-            const Index f_lo = GridShape<D>::flat(fres[size_t(a)], c), f_hi = f_lo + fstride[size_t(a)];
-            d += w_[a][size_t(f_lo)] + w_[a][size_t(f_hi)];
-            div += u_star.u[a][size_t(f_hi)] - u_star.u[a][size_t(f_lo)];
-            jt += w_[a][size_t(f_hi)] * jump_[a][size_t(f_hi)] - w_[a][size_t(f_lo)] * jump_[a][size_t(f_lo)];
-            mag_u += std::abs(u_star.u[a][size_t(f_hi)]) + std::abs(u_star.u[a][size_t(f_lo)]);
-            mag_j += std::abs(w_[a][size_t(f_hi)] * jump_[a][size_t(f_hi)]) + std::abs(w_[a][size_t(f_lo)] * jump_[a][size_t(f_lo)]);
-        }
-        scale[size_t(i)] = mag_u * inv_hdt + mag_j * inv_h;
-        diag_[size_t(i)] = d / h;
-        b_[size_t(i)] = -div / (h * dt) - jt / h;
-    });
-    Real scale_max = 0;
-#pragma omp parallel for reduction(max : scale_max) schedule(static)
-    for (Index i = 0; i < Index(scale.size()); ++i) scale_max = std::max(scale_max, scale[size_t(i)]);
-    b_scale_ = scale_max;
-    for (int a = 0; a < D; ++a) {
-        if (up_[size_t(a)].size() != b_.size()) assign_large(up_[size_t(a)], b_.size(), Real(0));  // every entry written below
-        for_each_cell(g, [&](const IVec<D>& c, Index i) {
-            up_[size_t(a)][size_t(i)] =
-                c[a] + 1 < g.res[a] ? couple_[a][size_t(GridShape<D>::flat(fres[size_t(a)], c) + fstride[size_t(a)])] : 0;
-        });
-    }
-    // Each row's unknowns lie in span_[row]: apply() writes zeros outside it without looking.
+    // Each row's unknowns lie in span_[row]: the loops below and apply() look only there.
     const int nx = g.res[0];
     span_.assign(size_t(g.n_cells() / nx), {0, 0});
 #pragma omp parallel for schedule(static)
@@ -222,6 +229,43 @@ template <int D> void PoissonSystem<D>::finish(const FaceField<D>& u_star, Real 
         while (hi > lo && !unk[hi - 1]) --hi;
         span_[size_t(row)] = {lo, hi};
     }
+    // Diagonal and right-hand side: (1/h) sum_f w_f (p_i - p_nb) = -div(u*)/dt - (1/h)(sum_lo w j - sum_hi w j).
+    // The scale of b's terms (rhs_scale: PCG's test for a right side that is round-off) is a
+    // magnitude, so it sums before it divides and multiplies by the reciprocals: four divisions
+    // a cell fewer in 2D, six in 3D, than term by term (they were most of this loop's time).
+    // Its maximum over the unknowns is taken as they go (max is exact in any order). A cell's
+    // couplings with the cells above are its faces' above (zero but between two unknowns, so
+    // outside the spans they stay as reset left them).
+    const Real inv_hdt = 1 / (h * dt), inv_h = 1 / h;
+    Real scale_max = 0;
+#pragma omp parallel reduction(max : scale_max)
+    {
+        const auto [r0, r1] = my_static_share(Index(span_.size()));
+        for_rows<D>(g.res, r0, r1, [&](Index row, IVec<D> c) {
+            const auto [lo, hi] = span_[size_t(row)];
+            for (int x = lo; x < hi; ++x) {
+                c[0] = x;
+                const Index i = row * nx + x;
+                for (int a = 0; a < D; ++a)
+                    up_[size_t(a)][size_t(i)] =
+                        c[a] + 1 < g.res[a] ? couple_[a][size_t(GridShape<D>::flat(fres[size_t(a)], c) + fstride[size_t(a)])] : 0;
+                if (!unknown_[size_t(i)]) continue;
+                Real d = 0, div = 0, jt = 0, mag_u = 0, mag_j = 0;
+                for (int a = 0; a < D; ++a) {
+                    const Index f_lo = GridShape<D>::flat(fres[size_t(a)], c), f_hi = f_lo + fstride[size_t(a)];
+                    d += w_[a][size_t(f_lo)] + w_[a][size_t(f_hi)];
+                    div += u_star.u[a][size_t(f_hi)] - u_star.u[a][size_t(f_lo)];
+                    jt += w_[a][size_t(f_hi)] * jump_[a][size_t(f_hi)] - w_[a][size_t(f_lo)] * jump_[a][size_t(f_lo)];
+                    mag_u += std::abs(u_star.u[a][size_t(f_hi)]) + std::abs(u_star.u[a][size_t(f_lo)]);
+                    mag_j += std::abs(w_[a][size_t(f_hi)] * jump_[a][size_t(f_hi)]) + std::abs(w_[a][size_t(f_lo)] * jump_[a][size_t(f_lo)]);
+                }
+                scale_max = std::max(scale_max, mag_u * inv_hdt + mag_j * inv_h);
+                diag_[size_t(i)] = d / h;
+                b_[size_t(i)] = -div / (h * dt) - jt / h;
+            }
+        });
+    }
+    b_scale_ = scale_max;
     find_null_spaces();
     project_null_space(b_);  // a pure-Neumann component's right-hand side must sum to zero
 }

@@ -64,6 +64,7 @@ public:
 
 private:
     void reset(const GridShape<D>& grid);
+    void clear_last_assembly();
     void finish(const FaceField<D>& u_star, Real dt);
     void find_null_spaces();
     bool one_connected_component() const;
@@ -77,7 +78,6 @@ private:
     std::vector<int> component_;                           // per cell: index into singular_, or -1
     std::vector<std::vector<Index>> singular_;             // cells of each pure-Neumann component
     // Scratch of finish() and find_null_spaces(), kept so that a step allocates nothing large.
-    std::vector<Real> scale_;
     std::vector<Index> uf_parent_;
     std::vector<char> uf_tied_, uf_anchored_;
     std::vector<int> uf_slot_;

@@ -50,4 +50,23 @@ std::pair<int, int> face_row_range(const IVec<D>& res, const std::vector<std::pa
     return lo < hi ? std::pair<int, int>{lo, hi} : std::pair<int, int>{0, 0};
 }
 
+// f(c, f) for the faces of axis a (c: coordinates in the face grid, f: flat index) in each row's
+// face_row_range of spans, the rows shared among the threads in order, as a parallel loop over
+// the face grid would, without the faces that cannot touch a cell of the spans.
+template <int D, class F>
+void for_each_face_near(const IVec<D>& res, const std::vector<std::pair<int, int>>& spans, int a, F&& f) {
+    IVec<D> fr = res;
+    fr[a] += 1;
+    const Index rows = GridShape<D>::count(fr) / fr[0];
+#pragma omp parallel for schedule(static)
+    for (Index row = 0; row < rows; ++row) {
+        IVec<D> c = GridShape<D>::unflat(fr, row * fr[0]);
+        const auto [x0, x1] = face_row_range<D>(res, spans, a, row, c);
+        for (int x = x0; x < x1; ++x) {
+            c[0] = x;
+            f(static_cast<const IVec<D>&>(c), row * fr[0] + x);
+        }
+    }
+}
+
 }  // namespace aq
