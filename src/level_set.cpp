@@ -3,6 +3,7 @@
 
 #include "interpolate.h"
 #include "ordered_sum.h"
+#include "row_spans.h"
 
 #include <algorithm>
 #include <atomic>
@@ -541,45 +542,71 @@ template <int D> Overlap overlap(const CellField<D>& phi, const CellField<D>* ph
     constexpr int n_sub = 4;
     constexpr int n_samples = D == 2 ? 16 : 64;
     const Real cell = g.cell_volume();
+    // A cell adds to the volumes only where phi or phiT is below `near` (inside, or cut): the
+    // sums go over each row's range of those cells (ordered_span_sums: the same bits as a sum
+    // over every cell, which adds +0 elsewhere), with the sums in registers within a range.
+    const int nx = g.res[0];
+    std::vector<std::pair<int, int>> spans = cell_row_spans(phi, near);
+    if (phi_target) {
+        const std::vector<std::pair<int, int>> tb = cell_row_spans(*phi_target, near);
+        for (size_t r = 0; r < spans.size(); ++r) {
+            auto& [lo, hi] = spans[r];
+            if (tb[r].first >= tb[r].second) continue;
+            if (lo >= hi) { spans[r] = tb[r]; continue; }
+            lo = std::min(lo, tb[r].first);
+            hi = std::max(hi, tb[r].second);
+        }
+    }
     // The volumes of phi < 0, of phiT < 0 and of both.
-    const std::array<Real, 3> vol = ordered_sums<3>(g.n_cells(), [&](Index i, std::array<Real, 3>& v) {
-        const Real pa = phi[i], pb = phi_target ? (*phi_target)[i] : std::numeric_limits<Real>::infinity();
-        if (std::abs(pa) >= near && std::abs(pb) >= near) {
-            const bool ia = pa < 0, ib = pb < 0;
-            v[0] += ia * cell; v[1] += ib * cell; v[2] += (ia && ib) * cell;
-            return;
-        }
-        const IVec<D> c = g.coord(i);  // only the cells near an interface need it (a division per axis)
-        const Vec<D> lo = g.cell_center(c).array() - 0.5 * g.h;
-        // A field whose 3^D cells around c (the corners of every sample's interpolation) are all
-        // of one sign has that sign at every sample: a combination with non-negative weights of
-        // negative values is negative, of non-negative ones is not. Only the others are sampled.
-        const int sa = neighbourhood_sign(phi, c);
-        const int sb = phi_target ? neighbourhood_sign(*phi_target, c) : 1;
-        // The samples of a field that is not of one sign, as one batch (interpolate.h: the same
-        // bits as sample(), four at a time where the processor has AVX2).
-        // Within a cell of sign 0, only the samples of the octants of sign 0 (sample_signs).
-        Vec<D> x[n_samples];
-        int octant[n_samples];
-        for (int k = 0; k < n_samples; ++k) {
-            x[k] = lo;
-            octant[k] = 0;
-            int rest = k;
-            for (int a = 0; a < D; ++a) {
-                x[k][a] += (rest % n_sub + 0.5) * g.h / n_sub;
-                octant[k] |= (rest % n_sub >= n_sub / 2) << a;
-                rest /= n_sub;
+    const std::array<Real, 3> vol = ordered_span_sums<3>(g.n_cells(), nx, spans, [&](Index i0, Index i1, std::array<Real, 3>& acc) {
+        Real v0 = acc[0], v1 = acc[1], v2 = acc[2];
+        IVec<D> c = g.coord(i0);  // a division per axis, once a range; then along x
+        for (Index i = i0; i < i1; ++i, ++c[0]) {
+            const Real pa = phi[i], pb = phi_target ? (*phi_target)[i] : std::numeric_limits<Real>::infinity();
+            if (std::abs(pa) >= near && std::abs(pb) >= near) {
+                const bool ia = pa < 0, ib = pb < 0;
+                v0 += ia * cell; v1 += ib * cell; v2 += (ia && ib) * cell;
+                continue;
             }
+            const Vec<D> lo = g.cell_center(c).array() - 0.5 * g.h;
+            // A field whose 3^D cells around c (the corners of every sample's interpolation) are
+            // all of one sign has that sign at every sample: a combination with non-negative
+            // weights of negative values is negative, of non-negative ones is not. Only the others
+            // are sampled.
+            const int sa = neighbourhood_sign(phi, c);
+            const int sb = phi_target ? neighbourhood_sign(*phi_target, c) : 1;
+            int na = 0, nb = 0, nab = 0;
+            if (sa != 0 && sb != 0) {  // both of one sign: every sample has it
+                na = sa < 0 ? n_samples : 0;
+                nb = sb < 0 ? n_samples : 0;
+                nab = sa < 0 && sb < 0 ? n_samples : 0;
+            } else {
+                // The samples of a field that is not of one sign, as one batch (interpolate.h:
+                // the same bits as sample(), four at a time where the processor has AVX2), and
+                // within a cell of sign 0 only those of its octants of sign 0 (sample_signs).
+                Vec<D> x[n_samples];
+                int octant[n_samples];
+                for (int k = 0; k < n_samples; ++k) {
+                    x[k] = lo;
+                    octant[k] = 0;
+                    int rest = k;
+                    for (int a = 0; a < D; ++a) {
+                        x[k][a] += (rest % n_sub + 0.5) * g.h / n_sub;
+                        octant[k] |= (rest % n_sub >= n_sub / 2) << a;
+                        rest /= n_sub;
+                    }
+                }
+                bool ia[n_samples], ib[n_samples];
+                sample_signs<D, n_samples>(phi, c, sa, x, octant, ia);
+                if (phi_target) sample_signs<D, n_samples>(*phi_target, c, sb, x, octant, ib);
+                else std::fill_n(ib, n_samples, false);
+                for (int k = 0; k < n_samples; ++k) {
+                    na += ia[k]; nb += ib[k]; nab += ia[k] && ib[k];
+                }
+            }
+            v0 += cell * na / n_samples; v1 += cell * nb / n_samples; v2 += cell * nab / n_samples;
         }
-        bool ia[n_samples], ib[n_samples];
-        sample_signs<D, n_samples>(phi, c, sa, x, octant, ia);
-        if (phi_target) sample_signs<D, n_samples>(*phi_target, c, sb, x, octant, ib);
-        else std::fill_n(ib, n_samples, false);
-        int na = 0, nb = 0, nab = 0;
-        for (int k = 0; k < n_samples; ++k) {
-            na += ia[k]; nb += ib[k]; nab += ia[k] && ib[k];
-        }
-        v[0] += cell * na / n_samples; v[1] += cell * nb / n_samples; v[2] += cell * nab / n_samples;
+        acc = {v0, v1, v2};
     });
     return {vol[0], vol[1], vol[2]};
 }
