@@ -174,7 +174,7 @@ template <int D> SolveResult PcgSolver<D>::solve(const PoissonSystem<D>& A, std:
     s_ = z_;
     Real rho = dot(z_, r_, nx, spans);
     for (res.iters = 1; res.iters <= max_iters; ++res.iters) {
-        A.apply(s_, q_);
+        A.apply_in_spans(s_, q_);  // q is zero outside the spans since the first apply
         const Real sq = dot(s_, q_, nx, spans);
         if (!(sq > 0)) break;  // breakdown: not positive definite on this subspace
         const Real alpha = rho / sq;

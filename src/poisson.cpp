@@ -430,8 +430,16 @@ template <int D> void PoissonSystem<D>::project_null_space(std::vector<Real>& x)
 // outside it), without a test per cell: a non-unknown has a zero diagonal and zero couplings.
 // The stencil apply the solvers' cost is counted in (docs/performance.md).
 template <int D> void PoissonSystem<D>::apply(const std::vector<Real>& x, std::vector<Real>& y) const {
-    const GridShape<D>& g = grid_;
     y.resize(x.size());
+    apply_rows(x, y, true);
+}
+
+template <int D> void PoissonSystem<D>::apply_in_spans(const std::vector<Real>& x, std::vector<Real>& y) const {
+    apply_rows(x, y, false);
+}
+
+template <int D> void PoissonSystem<D>::apply_rows(const std::vector<Real>& x, std::vector<Real>& y, bool zero_rest) const {
+    const GridShape<D>& g = grid_;
     const int nx = g.res[0];
     std::array<Index, D> stride{};
     for (int a = 0; a < D; ++a) stride[size_t(a)] = a == 0 ? 1 : stride[size_t(a - 1)] * g.res[a - 1];
@@ -443,8 +451,10 @@ template <int D> void PoissonSystem<D>::apply(const std::vector<Real>& x, std::v
             const Index base = row * nx;
             const auto [lo, hi] = span_[size_t(row)];
             Real* yr = y.data() + base;
-            std::fill(yr, yr + lo, Real(0));
-            std::fill(yr + std::max(lo, hi), yr + nx, Real(0));
+            if (zero_rest) {
+                std::fill(yr, yr + lo, Real(0));
+                std::fill(yr + std::max(lo, hi), yr + nx, Real(0));
+            }
             if (lo >= hi) return;
             neighbour_sum_row<Real, D>(up_, stride, g.res, c, base, lo, hi, x.data(), yr);
             const Real* d = diag_.data() + base;

@@ -33,6 +33,10 @@ public:
 
     // y = A x over all cells (zero where not an unknown).
     void apply(const std::vector<Real>& x, std::vector<Real>& y) const;
+    // The same inside the rows' spans only, y (of the grid's size) left as it is outside them: for
+    // a y that is zero there already, A x without rewriting the zeros (7/8 of the dam break's
+    // cells at 128^3), as the CG iterations' applies are after the first.
+    void apply_in_spans(const std::vector<Real>& x, std::vector<Real>& y) const;
     // Cells inside the rows' spans of unknowns: the cells apply() computes (it only zeroes the rest).
     Index span_cells() const;
     const std::vector<std::pair<int, int>>& spans() const { return span_; }
@@ -65,6 +69,7 @@ public:
 private:
     void reset(const GridShape<D>& grid);
     void clear_last_assembly();
+    void apply_rows(const std::vector<Real>& x, std::vector<Real>& y, bool zero_rest) const;
     void finish(const FaceField<D>& u_star, Real dt);
     void find_null_spaces();
     bool one_connected_component() const;
