@@ -44,65 +44,128 @@ template <int D> void MultigridPreconditioner<D>::build_levels(const IVec<D>& re
     }
 }
 
+// The set-up writes a level's coefficients only where its cells can be active (the rows' ranges
+// in Level::written), and clears what the last one wrote first: everywhere else they are zero
+// already, and a free surface's air (7/8 of the dam break's cells at 128^3) is not rewritten
+// every step. The levels hold what writing every cell gave.
+template <int D> void MultigridPreconditioner<D>::clear_written(Level& L) const {
+    const int nx = L.res[0];
+    const Index rows = L.n / nx;
+    if (L.written.size() != size_t(rows)) return;  // a fresh level: all zero
+#pragma omp parallel for schedule(static)
+    for (Index row = 0; row < rows; ++row)
+        for (Index i = row * nx + L.written[size_t(row)].first; i < row * nx + L.written[size_t(row)].second; ++i) {
+            L.diag[size_t(i)] = L.inv_diag[size_t(i)] = 0.f;
+            L.active[size_t(i)] = L.anchored[size_t(i)] = 0;
+            for (int a = 0; a < D; ++a) L.up[size_t(a)][size_t(i)] = 0.f;
+        }
+}
+
+// The unknowns lie in the system's spans, and so do the couplings (zero but between two unknowns).
 template <int D> void MultigridPreconditioner<D>::load_finest(const PoissonSystem<D>& A) {
     Level& L = levels_[0];
-    const GridShape<D>& g = A.grid();
+    clear_written(L);
+    L.written = A.spans();
+    const int nx = L.res[0];
 #pragma omp parallel for schedule(static)
-    for (Index i = 0; i < g.n_cells(); ++i) {
-        const bool unk = A.unknown()[size_t(i)] && A.diag()[size_t(i)] > 0;
-        L.diag[size_t(i)] = unk ? float(A.diag()[size_t(i)]) : 0.f;
-        L.active[size_t(i)] = unk;
-        // Structural, from the assembly's own (double) analysis: no float test decides it below.
-        L.anchored[size_t(i)] = unk && A.null_component()[size_t(i)] < 0;
-        for (int a = 0; a < D; ++a) L.up[size_t(a)][size_t(i)] = float(A.up(a)[size_t(i)]);
-    }
+    for (Index row = 0; row < Index(L.written.size()); ++row)
+        for (Index i = row * nx + L.written[size_t(row)].first; i < row * nx + L.written[size_t(row)].second; ++i) {
+            const bool unk = A.unknown()[size_t(i)] && A.diag()[size_t(i)] > 0;
+            L.diag[size_t(i)] = unk ? float(A.diag()[size_t(i)]) : 0.f;
+            L.active[size_t(i)] = unk;
+            // Structural, from the assembly's own (double) analysis: no float test decides it below.
+            L.anchored[size_t(i)] = unk && A.null_component()[size_t(i)] < 0;
+            for (int a = 0; a < D; ++a) L.up[size_t(a)][size_t(i)] = float(A.up(a)[size_t(i)]);
+        }
 }
 
 // A_c = 1/2 P0^T A P0 (multigrid.h): coarse coupling = half the fine couplings across the coarse
 // face; coarse diagonal = half of (the children's diagonals plus twice their internal couplings).
 template <int D> void MultigridPreconditioner<D>::coarsen(const Level& f, Level& c) const {
+    clear_written(c);
+    // A coarse cell can be active only over an active child: per coarse row, the range over the
+    // spans of its 2^(D-1) rows of children (f.span), halved.
     const IVec<D> fres = f.res;
-    for_each_point<D>(c.res, [&](const IVec<D>& C, Index I) {
-        double d = 0, d_children = 0;
-        bool anchored = false;
-        std::array<double, D> up{};
-        for (int k = 0; k < DimTraits<D>::n_corners; ++k) {
-            IVec<D> q;
+    const int cnx = c.res[0], fnx = fres[0];
+    const Index c_rows = c.n / cnx;
+    c.written.assign(size_t(c_rows), {0, 0});
+#pragma omp parallel for schedule(static)
+    for (Index R = 0; R < c_rows; ++R) {
+        const IVec<D> C = GridShape<D>::unflat(c.res, R * cnx);
+        int lo = fnx, hi = 0;
+        for (int k = 0; k < (1 << (D - 1)); ++k) {
+            IVec<D> q = IVec<D>::Zero();
             bool in = true;
-            for (int a = 0; a < D; ++a) {
-                q[a] = 2 * C[a] + ((k >> a) & 1);
+            for (int a = 1; a < D; ++a) {
+                q[a] = 2 * C[a] + ((k >> (a - 1)) & 1);
                 in = in && q[a] < fres[a];
             }
             if (!in) continue;
-            Index i = 0;
-            for (int a = 0; a < D; ++a) i += Index(q[a]) * f.stride[size_t(a)];
-            if (!f.active[size_t(i)]) continue;
-            d += f.diag[size_t(i)];
-            d_children += f.diag[size_t(i)];
-            anchored = anchored || f.anchored[size_t(i)];
-            for (int a = 0; a < D; ++a) {
-                const double k_up = f.up[size_t(a)][size_t(i)];
-                if ((q[a] & 1) == 0) d += 2 * k_up;     // the sibling above is in the same block
-                else up[size_t(a)] += k_up;              // the cell above is in the next block
-            }
+            const auto [l, h] = f.span[size_t(GridShape<D>::flat(fres, q) / fnx)];
+            if (l >= h) continue;
+            lo = std::min(lo, l);
+            hi = std::max(hi, h);
         }
-        // A block of a pure-Neumann component that is tied to nothing outside is the whole
-        // component, whose constant is the null space: its diagonal is zero but for the float
-        // round-off of the cancellation (a few 1e-7 of its children's), and it takes no
-        // correction rather than 1 / round-off. A block of an anchored component keeps any
-        // positive diagonal.
-        const bool act = anchored ? d > 0 : d > 1e-5 * d_children;
-        c.anchored[size_t(I)] = act && anchored;
-        c.diag[size_t(I)] = act ? float(0.5 * d) : 0.f;
-        c.active[size_t(I)] = act;
-        for (int a = 0; a < D; ++a) c.up[size_t(a)][size_t(I)] = act ? float(0.5 * up[size_t(a)]) : 0.f;
-    });
+        if (lo < hi) c.written[size_t(R)] = {lo / 2, (hi + 1) / 2};
+    }
+    // A_c = 1/2 P0^T A P0 over those ranges.
+#pragma omp parallel for schedule(static)
+    for (Index R = 0; R < c_rows; ++R) {
+        const auto [x0, x1] = c.written[size_t(R)];
+        if (x0 >= x1) continue;
+        IVec<D> C = GridShape<D>::unflat(c.res, R * cnx);
+        for (int X = x0; X < x1; ++X) {
+            C[0] = X;
+            const Index I = R * cnx + X;
+            double d = 0, d_children = 0;
+            bool anchored = false;
+            std::array<double, D> up{};
+            for (int k = 0; k < DimTraits<D>::n_corners; ++k) {
+                IVec<D> q;
+                bool in = true;
+                for (int a = 0; a < D; ++a) {
+                    q[a] = 2 * C[a] + ((k >> a) & 1);
+                    in = in && q[a] < fres[a];
+                }
+                if (!in) continue;
+                Index i = 0;
+                for (int a = 0; a < D; ++a) i += Index(q[a]) * f.stride[size_t(a)];
+                if (!f.active[size_t(i)]) continue;
+                d += f.diag[size_t(i)];
+                d_children += f.diag[size_t(i)];
+                anchored = anchored || f.anchored[size_t(i)];
+                for (int a = 0; a < D; ++a) {
+                    const double k_up = f.up[size_t(a)][size_t(i)];
+                    if ((q[a] & 1) == 0) d += 2 * k_up;     // the sibling above is in the same block
+                    else up[size_t(a)] += k_up;              // the cell above is in the next block
+                }
+            }
+            // A block of a pure-Neumann component that is tied to nothing outside is the whole
+            // component, whose constant is the null space: its diagonal is zero but for the float
+            // round-off of the cancellation (a few 1e-7 of its children's), and it takes no
+            // correction rather than 1 / round-off. A block of an anchored component keeps any
+            // positive diagonal.
+            const bool act = anchored ? d > 0 : d > 1e-5 * d_children;
+            c.anchored[size_t(I)] = act && anchored;
+            c.diag[size_t(I)] = act ? float(0.5 * d) : 0.f;
+            c.active[size_t(I)] = act;
+            for (int a = 0; a < D; ++a) c.up[size_t(a)][size_t(I)] = act ? float(0.5 * up[size_t(a)]) : 0.f;
+        }
+    }
     // A coupling to an inactive block (no unknown below it) is zero already: its fine couplings
     // all joined unknowns. Make the pairs symmetric in the flags too.
-    for_each_point<D>(c.res, [&](const IVec<D>& C, Index I) {
-        for (int a = 0; a < D; ++a)
-            if (C[a] + 1 < c.res[a] && !c.active[size_t(I + c.stride[size_t(a)])]) c.up[size_t(a)][size_t(I)] = 0;
-    });
+#pragma omp parallel for schedule(static)
+    for (Index R = 0; R < c_rows; ++R) {
+        const auto [x0, x1] = c.written[size_t(R)];
+        if (x0 >= x1) continue;
+        IVec<D> C = GridShape<D>::unflat(c.res, R * cnx);
+        for (int X = x0; X < x1; ++X) {
+            C[0] = X;
+            const Index I = R * cnx + X;
+            for (int a = 0; a < D; ++a)
+                if (C[a] + 1 < c.res[a] && !c.active[size_t(I + c.stride[size_t(a)])]) c.up[size_t(a)][size_t(I)] = 0;
+        }
+    }
 }
 
 // Cells next to a Dirichlet face (the diagonal exceeds the couplings) or a coefficient jump (the
@@ -195,11 +258,17 @@ template <int D> void MultigridPreconditioner<D>::factor_coarsest() {
 template <int D> void MultigridPreconditioner<D>::setup(const PoissonSystem<D>& A) {
     build_levels(A.grid().res);
     load_finest(A);
-    for (size_t l = 1; l < levels_.size(); ++l) coarsen(levels_[l - 1], levels_[l]);
-    for (Level& L : levels_) {
-#pragma omp parallel for schedule(static)
-        for (Index i = 0; i < L.n; ++i) L.inv_diag[size_t(i)] = L.active[size_t(i)] ? 1.f / L.diag[size_t(i)] : 0.f;
+    for (size_t l = 0; l < levels_.size(); ++l) {
+        Level& L = levels_[l];
         find_spans(L);
+        const int nx = L.res[0];
+#pragma omp parallel for schedule(static)
+        for (Index row = 0; row < Index(L.span.size()); ++row)  // inactive cells keep 0 (clear_written)
+            for (Index i = row * nx + L.span[size_t(row)].first; i < row * nx + L.span[size_t(row)].second; ++i)
+                L.inv_diag[size_t(i)] = L.active[size_t(i)] ? 1.f / L.diag[size_t(i)] : 0.f;
+        if (l + 1 < levels_.size()) coarsen(L, levels_[l + 1]);  // over this level's spans
+    }
+    for (Level& L : levels_) {
         find_boundary(L);  // within the spans
         interpolation_weights(L);
     }
@@ -211,6 +280,8 @@ template <int D> void MultigridPreconditioner<D>::setup(const PoissonSystem<D>& 
 template <int D> void MultigridPreconditioner<D>::find_spans(Level& L) const {
     const int nx = L.res[0];
     const Index rows = L.n / nx;
+    std::vector<std::pair<int, int>> old(size_t(rows), {0, 0});
+    if (L.span.size() == size_t(rows)) old.swap(L.span);
     L.span.assign(size_t(rows), {0, 0});
 #pragma omp parallel for schedule(static)
     for (Index row = 0; row < rows; ++row) {
@@ -221,9 +292,12 @@ template <int D> void MultigridPreconditioner<D>::find_spans(Level& L) const {
         L.span[size_t(row)] = {lo, hi};
     }
     find_bands(L);
-    // x and r are zero outside the spans from here on (the kernels write only inside them).
+    // x and r are zero outside the spans from here on (the kernels write only inside them): the
+    // last set-up's spans, where they wrote, are cleared with the new ones.
 #pragma omp parallel for schedule(static)
-    for (Index i = 0; i < L.n; ++i) L.x[size_t(i)] = L.r[size_t(i)] = 0.f;
+    for (Index row = 0; row < rows; ++row)
+        for (const auto& [lo, hi] : {old[size_t(row)], L.span[size_t(row)]})
+            for (Index i = row * nx + lo; i < row * nx + hi; ++i) L.x[size_t(i)] = L.r[size_t(i)] = 0.f;
 }
 
 template <int D> void MultigridPreconditioner<D>::residual(const Level& L) const {

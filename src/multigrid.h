@@ -66,12 +66,14 @@ private:
         std::vector<char> anchored;            // in a component tied to a known pressure (not pure Neumann)
         std::vector<Index> boundary;           // cells that get the extra sweeps
         std::vector<std::pair<int, int>> span; // per row (along x): the range that holds its active cells
+        std::vector<std::pair<int, int>> written; // per row: where the last set-up wrote the coefficients (none: empty)
         std::vector<int> bands;                // thread t's slabs: [bands[t], bands[t + 1]) (find_bands)
         mutable std::vector<float> x, b, r;
     };
 
     void build_levels(const IVec<D>& res0);
     void load_finest(const PoissonSystem<D>& A);
+    void clear_written(Level& L) const;
     void coarsen(const Level& f, Level& c) const;
     void find_boundary(Level& L) const;
     void interpolation_weights(Level& L) const;
