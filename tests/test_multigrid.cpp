@@ -252,6 +252,62 @@ TEST_CASE_TEMPLATE("the hierarchy reused for another pattern gives what a fresh 
     CHECK(diff == 0);  // the same operations on the same numbers
 }
 
+// The assembly and the set-up clear only what the last one wrote (poisson.cpp, multigrid.cpp): a
+// system and a hierarchy rebuilt on the same objects, through systems that write more, less and
+// elsewhere (two-phase everywhere, then free surfaces with an open side and a moving drop), hold
+// what fresh ones hold.
+TEST_CASE_TEMPLATE("a system and a hierarchy rebuilt on the same objects give what fresh ones give", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
+    constexpr int D = DimT::value;
+    const int n = D == 2 ? 64 : 20;
+    const GridShape<D> g = test::unit_grid<D>(n);
+    const FaceField<D> u = test::swirl(g);
+    std::array<WallType, D> open{};
+    open[size_t(D - 1)] = WallType::Open;
+    open[0] = WallType::Open;
+    auto drop_pool = [&](Real x, Real height) {
+        return shapes_sdf_field<D>(g, {pool<D>(height), sphere<D>(test::off_center<D>(x, 0.75, 0.5), 0.15)});
+    };
+    PoissonSystem<D> reused;
+    MultigridPreconditioner<D> reused_mg;
+    int step = 0;
+    auto check = [&](auto&& build) {
+        PoissonSystem<D> fresh;
+        build(reused);
+        build(fresh);
+        MultigridPreconditioner<D> fresh_mg;
+        reused_mg.setup(reused);
+        fresh_mg.setup(fresh);
+        std::vector<Real> p(size_t(g.n_cells()));
+        for (size_t i = 0; i < p.size(); ++i) p[i] = std::sin(0.37 * Real(i)) + 0.5;
+        FaceField<D> u1 = u, u2 = u;
+        reused.update_velocity(p, 0.01, u1);
+        fresh.update_velocity(p, 0.01, u2);
+        std::vector<Real> z1, z2;
+        reused_mg.apply(fresh.rhs(), z1);
+        fresh_mg.apply(fresh.rhs(), z2);
+        int differ = 0;
+        differ += reused.rhs() != fresh.rhs();
+        differ += reused.diag() != fresh.diag();
+        differ += reused.unknown() != fresh.unknown();
+        differ += reused.null_component() != fresh.null_component();
+        differ += reused.spans() != fresh.spans();
+        differ += reused.rhs_scale() != fresh.rhs_scale();
+        for (int a = 0; a < D; ++a) {
+            differ += reused.up(a) != fresh.up(a);
+            differ += u1.u[size_t(a)] != u2.u[size_t(a)];  // the faces' weights and jumps
+        }
+        differ += z1 != z2;
+        INFO("D=" << D << ", system " << step);
+        CHECK(differ == 0);
+        ++step;
+    };
+    check([&](PoissonSystem<D>& A) { A.assemble_two_phase(drop_pool(0.5, 0.4), nullptr, u, 0.01, 1000, 1, GfmVariant::Variable, nullptr, {}); });
+    check([&](PoissonSystem<D>& A) { A.assemble_free_surface(drop_pool(0.3, 0.5), nullptr, u, 0.01, 1000, open, 1e-3); });
+    check([&](PoissonSystem<D>& A) { A.assemble_free_surface(drop_pool(0.7, 0.3), nullptr, u, 0.01, 1000, open, 1e-3); });
+    check([&](PoissonSystem<D>& A) { A.assemble_free_surface(drop_pool(0.5, 0.6), nullptr, u, 0.01, 1000, {}, 1e-3); });
+    check([&](PoissonSystem<D>& A) { A.assemble_two_phase(drop_pool(0.4, 0.5), nullptr, u, 0.01, 1000, 1, GfmVariant::Variable, nullptr, open); });
+}
+
 TEST_CASE_TEMPLATE("the pure-Neumann components: the whole closed box as one, none once a side is open", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
     constexpr int D = DimT::value;
     const int n = D == 2 ? 48 : 16;
