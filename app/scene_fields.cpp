@@ -3,6 +3,7 @@
 
 #include "air_pockets.h"
 #include "level_set.h"
+#include "overlap.h"
 #include "volume_match.h"
 
 #include <algorithm>

@@ -7,6 +7,7 @@
 #include "atomic_file.h"
 #include "level_set.h"
 #include "output.h"
+#include "overlap.h"
 #include "scene.h"
 #include "target_image.h"
 

@@ -3,6 +3,7 @@
 
 #include "air_pockets.h"
 #include "level_set.h"
+#include "overlap.h"
 #include "scene_fields.h"
 
 #include <chrono>

@@ -7,6 +7,7 @@ add_library(aquaform_core STATIC
   interpolate.cpp
   sample_avx2.cpp
   level_set.cpp
+  overlap.cpp
   advect.cpp
   extrapolate.cpp
   poisson.cpp

@@ -1,7 +1,6 @@
 // Velocity extrapolation by fast sweeping of the normal-extension equation (see extrapolate.h).
 #include "extrapolate.h"
 
-#include "ordered_sum.h"
 #include "row_spans.h"
 
 #include <algorithm>
@@ -267,22 +266,12 @@ template <int D> std::array<std::vector<char>, D> liquid_faces(const CellField<D
     std::array<std::vector<char>, D> valid;
     for (int a = 0; a < D; ++a) {
         valid[a].assign(size_t(g.n_faces(a)), 0);
-        const IVec<D> fr = g.face_res(a);
-#pragma omp parallel
-        {
-            const auto [r0, r1] = my_static_share(GridShape<D>::count(fr) / fr[0]);
-            for_rows<D>(fr, r0, r1, [&](Index row, const IVec<D>& first) {
-                const auto [x0, x1] = face_row_range<D>(g.res, spans, a, row, first);
-                IVec<D> c = first;
-                for (int x = x0; x < x1; ++x) {
-                    c[0] = x;
-                    Index lo, hi;
-                    bool has_lo, has_hi;
-                    face_cells<D>(g.res, a, c, lo, hi, has_lo, has_hi);
-                    valid[a][size_t(row * fr[0] + x)] = (has_lo && phi[lo] < 0) || (has_hi && phi[hi] < 0);
-                }
-            });
-        }
+        for_each_face_near<D>(g.res, spans, a, [&](const IVec<D>& c, Index i) {
+            Index lo, hi;
+            bool has_lo, has_hi;
+            face_cells<D>(g.res, a, c, lo, hi, has_lo, has_hi);
+            valid[a][size_t(i)] = (has_lo && phi[lo] < 0) || (has_hi && phi[hi] < 0);
+        });
     }
     return valid;
 }

@@ -136,6 +136,20 @@ template <int D, class F> void for_each_point_swept(const IVec<D>& r, int dirs, 
 }
 
 template <int D, class F> void for_each_cell(const GridShape<D>& s, F&& f) { for_each_point<D>(s.res, f); }
+
+// Calls f(c) for every cell of the box [lo, hi] (inclusive).
+template <int D, class F> void for_each_in_box(const IVec<D>& lo, const IVec<D>& hi, F&& f) {
+    IVec<D> c = lo;
+    while (true) {
+        f(c);
+        int a = 0;
+        for (; a < D; ++a) {
+            if (++c[a] <= hi[a]) break;
+            c[a] = lo[a];
+        }
+        if (a == D) return;
+    }
+}
 template <int D, class F> void for_each_face(const GridShape<D>& s, int axis, F&& f) { for_each_point<D>(s.face_res(axis), f); }
 
 // The flat indices of the cells below and above face c of axis a (c - e_a and c) in a grid of

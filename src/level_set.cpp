@@ -41,20 +41,6 @@ template <int D> Real interface_distance(const CellField<D>& phi, const IVec<D>&
     return grad > 1e-12 ? std::min(std::abs(p) / grad, nearest) : nearest;
 }
 
-// Calls f(c) for every cell of the box [lo, hi] (inclusive).
-template <int D, class F> void for_each_in_box(const IVec<D>& lo, const IVec<D>& hi, F&& f) {
-    IVec<D> c = lo;
-    while (true) {
-        f(c);
-        int a = 0;
-        for (; a < D; ++a) {
-            if (++c[a] <= hi[a]) break;
-            c[a] = lo[a];
-        }
-        if (a == D) return;
-    }
-}
-
 // Cells where phi is not resolved: an axis second difference above h |grad phi| / 2, i.e. a
 // level-set curvature radius under about 2 h (a kink, a sheet or filament a cell or two thick,
 // the union of particle spheres of Enright et al. 2002). A cubic through such data over- or
@@ -327,15 +313,7 @@ template <int D> void reinitialize_in_box(CellField<D>& phi, int n_rounds, bool 
     }
     // Each row's range of cells to sweep (all of it without a band).
     const int nx = g.res[0];
-    std::vector<std::pair<int, int>> span(size_t(n / nx));
-#pragma omp parallel for schedule(static)
-    for (Index row = 0; row < Index(span.size()); ++row) {
-        const char* f = fixed.data() + row * nx;
-        int lo = 0, hi = nx;
-        while (lo < nx && f[lo]) ++lo;
-        while (hi > lo && f[hi - 1]) --hi;
-        span[size_t(row)] = {lo, hi};
-    }
+    const std::vector<std::pair<int, int>> span = row_ranges(n, nx, [&](Index i) { return !fixed[size_t(i)]; });
     for (int round = 0; round < n_rounds; ++round)
         for (int dirs = 0; dirs < DimTraits<D>::n_corners; ++dirs) sweep_distance<D>(d, fixed, span, g.res, dirs, g.h, big);
     for_each_cell(g, [&](const IVec<D>&, Index i) {
@@ -466,162 +444,11 @@ template <int D> std::vector<Crossing<D>> interface_crossings(const CellField<D>
     });
 }
 
-namespace {
-
-// -1 if phi is negative at all the 3^D cells around c (clamped to the grid), 1 if it is not
-// negative at any of them, 0 otherwise. Negative counts only if finite and far from underflow:
-// a weight times -inf at a clamped side is NaN, and a weight times a subnormal can round to -0,
-// either of which the samples would not count as inside.
-template <int D> int box_sign(const CellField<D>& phi, const IVec<D>& lo, const IVec<D>& hi) {
-    int n_neg = 0, n_not = 0, n = 0;
-    for_each_in_box<D>(lo, hi, [&](const IVec<D>& q) {
-        const Real v = phi(q);
-        n_neg += std::isfinite(v) && v < -1e-290;
-        n_not += !(v < 0);
-        ++n;
-    });
-    return n_neg == n ? -1 : n_not == n ? 1 : 0;
-}
-
-template <int D> int neighbourhood_sign(const CellField<D>& phi, const IVec<D>& c) {
-    const GridShape<D>& g = phi.shape;
-    IVec<D> lo, hi;
-    for (int a = 0; a < D; ++a) {
-        lo[a] = std::max(c[a] - 1, 0);
-        hi[a] = std::min(c[a] + 1, g.res[a] - 1);
-    }
-    return box_sign(phi, lo, hi);
-}
-
-// The sub-samples of a cell (overlap: n_sub^D of them, n_sub = 4) fall in 2^D octants, and the
-// samples of one octant interpolate the same 2^D cells: along each axis, the lower half's (at
-// c - 3/8 and c - 1/8 cells in index space) the cells c - 1 and c, the upper half's c and c + 1,
-// as locate_axis clamps them at the grid's sides. box_sign of those cells is each octant's sign,
-// for the reason neighbourhood_sign's is the cell's: octant o's, bit a of o telling the upper half.
-template <int D> void octant_signs(const CellField<D>& phi, const IVec<D>& c, int* sign) {
-    const GridShape<D>& g = phi.shape;
-    for (int o = 0; o < DimTraits<D>::n_corners; ++o) {
-        IVec<D> lo, hi;
-        for (int a = 0; a < D; ++a) {
-            const int r = g.res[a];
-            lo[a] = std::min(std::max(c[a] - 1 + ((o >> a) & 1), 0), std::max(r - 2, 0));  // locate_axis's base
-            hi[a] = std::min(lo[a] + 1, r - 1);
-        }
-        sign[o] = box_sign(phi, lo, hi);
-    }
-}
-
-// The samples of the octants of sign 0 (octant_signs) are interpolated, the others take their
-// octant's sign: inside[k] for sample k of x.
-template <int D, int N> void sample_signs(const CellField<D>& phi, const IVec<D>& c, int cell_sign, const Vec<D>* x,
-                                          const int* octant, bool* inside) {
-    if (cell_sign != 0) {
-        for (int k = 0; k < N; ++k) inside[k] = cell_sign < 0;
-        return;
-    }
-    int sign[DimTraits<D>::n_corners];
-    octant_signs(phi, c, sign);
-    Vec<D> xs[N];
-    int n = 0;
-    for (int k = 0; k < N; ++k)
-        if (sign[octant[k]] == 0) xs[n++] = x[k];
-    Real v[N];
-    sample_cells(phi, xs, v, n);
-    n = 0;
-    for (int k = 0; k < N; ++k) {
-        const int s = sign[octant[k]];
-        inside[k] = s != 0 ? s < 0 : v[n++] < 0;
-    }
-}
-
-}  // namespace
-
-template <int D> Overlap overlap(const CellField<D>& phi, const CellField<D>* phi_target) {
-    const GridShape<D>& g = phi.shape;
-    const Real near = g.h * std::sqrt(Real(D));  // beyond this a cell cannot be cut by the interface
-    constexpr int n_sub = 4;
-    constexpr int n_samples = D == 2 ? 16 : 64;
-    const Real cell = g.cell_volume();
-    // A cell adds to the volumes only where phi or phiT is below `near` (inside, or cut): the
-    // sums go over each row's range of those cells (ordered_span_sums: the same bits as a sum
-    // over every cell, which adds +0 elsewhere), with the sums in registers within a range.
-    const int nx = g.res[0];
-    std::vector<std::pair<int, int>> spans = cell_row_spans(phi, near);
-    if (phi_target) {
-        const std::vector<std::pair<int, int>> tb = cell_row_spans(*phi_target, near);
-        for (size_t r = 0; r < spans.size(); ++r) {
-            auto& [lo, hi] = spans[r];
-            if (tb[r].first >= tb[r].second) continue;
-            if (lo >= hi) { spans[r] = tb[r]; continue; }
-            lo = std::min(lo, tb[r].first);
-            hi = std::max(hi, tb[r].second);
-        }
-    }
-    // The volumes of phi < 0, of phiT < 0 and of both.
-    const std::array<Real, 3> vol = ordered_span_sums<3>(g.n_cells(), nx, spans, [&](Index i0, Index i1, std::array<Real, 3>& acc) {
-        Real v0 = acc[0], v1 = acc[1], v2 = acc[2];
-        IVec<D> c = g.coord(i0);  // a division per axis, once a range; then along x
-        for (Index i = i0; i < i1; ++i, ++c[0]) {
-            const Real pa = phi[i], pb = phi_target ? (*phi_target)[i] : std::numeric_limits<Real>::infinity();
-            if (std::abs(pa) >= near && std::abs(pb) >= near) {
-                const bool ia = pa < 0, ib = pb < 0;
-                v0 += ia * cell; v1 += ib * cell; v2 += (ia && ib) * cell;
-                continue;
-            }
-            const Vec<D> lo = g.cell_center(c).array() - 0.5 * g.h;
-            // A field whose 3^D cells around c (the corners of every sample's interpolation) are
-            // all of one sign has that sign at every sample: a combination with non-negative
-            // weights of negative values is negative, of non-negative ones is not. Only the others
-            // are sampled.
-            const int sa = neighbourhood_sign(phi, c);
-            const int sb = phi_target ? neighbourhood_sign(*phi_target, c) : 1;
-            int na = 0, nb = 0, nab = 0;
-            if (sa != 0 && sb != 0) {  // both of one sign: every sample has it
-                na = sa < 0 ? n_samples : 0;
-                nb = sb < 0 ? n_samples : 0;
-                nab = sa < 0 && sb < 0 ? n_samples : 0;
-            } else {
-                // The samples of a field that is not of one sign, as one batch (interpolate.h:
-                // the same bits as sample(), four at a time where the processor has AVX2), and
-                // within a cell of sign 0 only those of its octants of sign 0 (sample_signs).
-                Vec<D> x[n_samples];
-                int octant[n_samples];
-                for (int k = 0; k < n_samples; ++k) {
-                    x[k] = lo;
-                    octant[k] = 0;
-                    int rest = k;
-                    for (int a = 0; a < D; ++a) {
-                        x[k][a] += (rest % n_sub + 0.5) * g.h / n_sub;
-                        octant[k] |= (rest % n_sub >= n_sub / 2) << a;
-                        rest /= n_sub;
-                    }
-                }
-                bool ia[n_samples], ib[n_samples];
-                sample_signs<D, n_samples>(phi, c, sa, x, octant, ia);
-                if (phi_target) sample_signs<D, n_samples>(*phi_target, c, sb, x, octant, ib);
-                else std::fill_n(ib, n_samples, false);
-                for (int k = 0; k < n_samples; ++k) {
-                    na += ia[k]; nb += ib[k]; nab += ia[k] && ib[k];
-                }
-            }
-            v0 += cell * na / n_samples; v1 += cell * nb / n_samples; v2 += cell * nab / n_samples;
-        }
-        acc = {v0, v1, v2};
-    });
-    return {vol[0], vol[1], vol[2]};
-}
-
-template <int D> Real liquid_volume(const CellField<D>& phi) { return overlap<D>(phi, nullptr).a; }
-template <int D> Real iou(const CellField<D>& phi, const CellField<D>& phi_target) { return overlap<D>(phi, &phi_target).iou(); }
-
 #define AQ_INSTANTIATE(D)                                                    \
     template void reinitialize<D>(CellField<D>&, int, bool, Real);           \
     template Vec<D> gradient<D>(const CellField<D>&, const IVec<D>&);        \
     template Real curvature<D>(const CellField<D>&, const IVec<D>&);         \
-    template std::vector<Crossing<D>> interface_crossings<D>(const CellField<D>&); \
-    template Overlap overlap<D>(const CellField<D>&, const CellField<D>*);   \
-    template Real liquid_volume<D>(const CellField<D>&);                     \
-    template Real iou<D>(const CellField<D>&, const CellField<D>&);
+    template std::vector<Crossing<D>> interface_crossings<D>(const CellField<D>&);
 AQ_INSTANTIATE(2)
 AQ_INSTANTIATE(3)
 #undef AQ_INSTANTIATE

@@ -8,6 +8,7 @@
 #include "interpolate.h"
 #include "kinematic.h"
 #include "level_set.h"
+#include "overlap.h"
 #include "viscosity.h"
 
 #include <algorithm>

@@ -3,6 +3,7 @@
 
 #include "big_array.h"
 #include "multigrid_team.h"
+#include "row_spans.h"
 #include "stencil_row.h"
 
 #include <algorithm>
@@ -49,16 +50,12 @@ template <int D> void MultigridPreconditioner<D>::build_levels(const IVec<D>& re
 // already, and a free surface's air (7/8 of the dam break's cells at 128^3) is not rewritten
 // every step. The levels hold what writing every cell gave.
 template <int D> void MultigridPreconditioner<D>::clear_written(Level& L) const {
-    const int nx = L.res[0];
-    const Index rows = L.n / nx;
-    if (L.written.size() != size_t(rows)) return;  // a fresh level: all zero
-#pragma omp parallel for schedule(static)
-    for (Index row = 0; row < rows; ++row)
-        for (Index i = row * nx + L.written[size_t(row)].first; i < row * nx + L.written[size_t(row)].second; ++i) {
-            L.diag[size_t(i)] = L.inv_diag[size_t(i)] = 0.f;
-            L.active[size_t(i)] = L.anchored[size_t(i)] = 0;
-            for (int a = 0; a < D; ++a) L.up[size_t(a)][size_t(i)] = 0.f;
-        }
+    if (L.written.size() != size_t(L.n / L.res[0])) return;  // a fresh level: all zero
+    for_each_in_row_ranges<D>(L.res, L.written, [&](const IVec<D>&, Index i) {
+        L.diag[size_t(i)] = L.inv_diag[size_t(i)] = 0.f;
+        L.active[size_t(i)] = L.anchored[size_t(i)] = 0;
+        for (int a = 0; a < D; ++a) L.up[size_t(a)][size_t(i)] = 0.f;
+    });
 }
 
 // The unknowns lie in the system's spans, and so do the couplings (zero but between two unknowns).
@@ -66,17 +63,14 @@ template <int D> void MultigridPreconditioner<D>::load_finest(const PoissonSyste
     Level& L = levels_[0];
     clear_written(L);
     L.written = A.spans();
-    const int nx = L.res[0];
-#pragma omp parallel for schedule(static)
-    for (Index row = 0; row < Index(L.written.size()); ++row)
-        for (Index i = row * nx + L.written[size_t(row)].first; i < row * nx + L.written[size_t(row)].second; ++i) {
-            const bool unk = A.unknown()[size_t(i)] && A.diag()[size_t(i)] > 0;
-            L.diag[size_t(i)] = unk ? float(A.diag()[size_t(i)]) : 0.f;
-            L.active[size_t(i)] = unk;
-            // Structural, from the assembly's own (double) analysis: no float test decides it below.
-            L.anchored[size_t(i)] = unk && A.null_component()[size_t(i)] < 0;
-            for (int a = 0; a < D; ++a) L.up[size_t(a)][size_t(i)] = float(A.up(a)[size_t(i)]);
-        }
+    for_each_in_row_ranges<D>(L.res, L.written, [&](const IVec<D>&, Index i) {
+        const bool unk = A.unknown()[size_t(i)] && A.diag()[size_t(i)] > 0;
+        L.diag[size_t(i)] = unk ? float(A.diag()[size_t(i)]) : 0.f;
+        L.active[size_t(i)] = unk;
+        // Structural, from the assembly's own (double) analysis: no float test decides it below.
+        L.anchored[size_t(i)] = unk && A.null_component()[size_t(i)] < 0;
+        for (int a = 0; a < D; ++a) L.up[size_t(a)][size_t(i)] = float(A.up(a)[size_t(i)]);
+    });
 }
 
 // A_c = 1/2 P0^T A P0 (multigrid.h): coarse coupling = half the fine couplings across the coarse
@@ -109,63 +103,47 @@ template <int D> void MultigridPreconditioner<D>::coarsen(const Level& f, Level&
         if (lo < hi) c.written[size_t(R)] = {lo / 2, (hi + 1) / 2};
     }
     // A_c = 1/2 P0^T A P0 over those ranges.
-#pragma omp parallel for schedule(static)
-    for (Index R = 0; R < c_rows; ++R) {
-        const auto [x0, x1] = c.written[size_t(R)];
-        if (x0 >= x1) continue;
-        IVec<D> C = GridShape<D>::unflat(c.res, R * cnx);
-        for (int X = x0; X < x1; ++X) {
-            C[0] = X;
-            const Index I = R * cnx + X;
-            double d = 0, d_children = 0;
-            bool anchored = false;
-            std::array<double, D> up{};
-            for (int k = 0; k < DimTraits<D>::n_corners; ++k) {
-                IVec<D> q;
-                bool in = true;
-                for (int a = 0; a < D; ++a) {
-                    q[a] = 2 * C[a] + ((k >> a) & 1);
-                    in = in && q[a] < fres[a];
-                }
-                if (!in) continue;
-                Index i = 0;
-                for (int a = 0; a < D; ++a) i += Index(q[a]) * f.stride[size_t(a)];
-                if (!f.active[size_t(i)]) continue;
-                d += f.diag[size_t(i)];
-                d_children += f.diag[size_t(i)];
-                anchored = anchored || f.anchored[size_t(i)];
-                for (int a = 0; a < D; ++a) {
-                    const double k_up = f.up[size_t(a)][size_t(i)];
-                    if ((q[a] & 1) == 0) d += 2 * k_up;     // the sibling above is in the same block
-                    else up[size_t(a)] += k_up;              // the cell above is in the next block
-                }
+    for_each_in_row_ranges<D>(c.res, c.written, [&](const IVec<D>& C, Index I) {
+        double d = 0, d_children = 0;
+        bool anchored = false;
+        std::array<double, D> up{};
+        for (int k = 0; k < DimTraits<D>::n_corners; ++k) {
+            IVec<D> q;
+            bool in = true;
+            for (int a = 0; a < D; ++a) {
+                q[a] = 2 * C[a] + ((k >> a) & 1);
+                in = in && q[a] < fres[a];
             }
-            // A block of a pure-Neumann component that is tied to nothing outside is the whole
-            // component, whose constant is the null space: its diagonal is zero but for the float
-            // round-off of the cancellation (a few 1e-7 of its children's), and it takes no
-            // correction rather than 1 / round-off. A block of an anchored component keeps any
-            // positive diagonal.
-            const bool act = anchored ? d > 0 : d > 1e-5 * d_children;
-            c.anchored[size_t(I)] = act && anchored;
-            c.diag[size_t(I)] = act ? float(0.5 * d) : 0.f;
-            c.active[size_t(I)] = act;
-            for (int a = 0; a < D; ++a) c.up[size_t(a)][size_t(I)] = act ? float(0.5 * up[size_t(a)]) : 0.f;
+            if (!in) continue;
+            Index i = 0;
+            for (int a = 0; a < D; ++a) i += Index(q[a]) * f.stride[size_t(a)];
+            if (!f.active[size_t(i)]) continue;
+            d += f.diag[size_t(i)];
+            d_children += f.diag[size_t(i)];
+            anchored = anchored || f.anchored[size_t(i)];
+            for (int a = 0; a < D; ++a) {
+                const double k_up = f.up[size_t(a)][size_t(i)];
+                if ((q[a] & 1) == 0) d += 2 * k_up;     // the sibling above is in the same block
+                else up[size_t(a)] += k_up;              // the cell above is in the next block
+            }
         }
-    }
+        // A block of a pure-Neumann component that is tied to nothing outside is the whole
+        // component, whose constant is the null space: its diagonal is zero but for the float
+        // round-off of the cancellation (a few 1e-7 of its children's), and it takes no
+        // correction rather than 1 / round-off. A block of an anchored component keeps any
+        // positive diagonal.
+        const bool act = anchored ? d > 0 : d > 1e-5 * d_children;
+        c.anchored[size_t(I)] = act && anchored;
+        c.diag[size_t(I)] = act ? float(0.5 * d) : 0.f;
+        c.active[size_t(I)] = act;
+        for (int a = 0; a < D; ++a) c.up[size_t(a)][size_t(I)] = act ? float(0.5 * up[size_t(a)]) : 0.f;
+    });
     // A coupling to an inactive block (no unknown below it) is zero already: its fine couplings
     // all joined unknowns. Make the pairs symmetric in the flags too.
-#pragma omp parallel for schedule(static)
-    for (Index R = 0; R < c_rows; ++R) {
-        const auto [x0, x1] = c.written[size_t(R)];
-        if (x0 >= x1) continue;
-        IVec<D> C = GridShape<D>::unflat(c.res, R * cnx);
-        for (int X = x0; X < x1; ++X) {
-            C[0] = X;
-            const Index I = R * cnx + X;
-            for (int a = 0; a < D; ++a)
-                if (C[a] + 1 < c.res[a] && !c.active[size_t(I + c.stride[size_t(a)])]) c.up[size_t(a)][size_t(I)] = 0;
-        }
-    }
+    for_each_in_row_ranges<D>(c.res, c.written, [&](const IVec<D>& C, Index I) {
+        for (int a = 0; a < D; ++a)
+            if (C[a] + 1 < c.res[a] && !c.active[size_t(I + c.stride[size_t(a)])]) c.up[size_t(a)][size_t(I)] = 0;
+    });
 }
 
 // Cells next to a Dirichlet face (the diagonal exceeds the couplings) or a coefficient jump (the
@@ -261,11 +239,9 @@ template <int D> void MultigridPreconditioner<D>::setup(const PoissonSystem<D>& 
     for (size_t l = 0; l < levels_.size(); ++l) {
         Level& L = levels_[l];
         find_spans(L);
-        const int nx = L.res[0];
-#pragma omp parallel for schedule(static)
-        for (Index row = 0; row < Index(L.span.size()); ++row)  // inactive cells keep 0 (clear_written)
-            for (Index i = row * nx + L.span[size_t(row)].first; i < row * nx + L.span[size_t(row)].second; ++i)
-                L.inv_diag[size_t(i)] = L.active[size_t(i)] ? 1.f / L.diag[size_t(i)] : 0.f;
+        for_each_in_row_ranges<D>(L.res, L.span, [&](const IVec<D>&, Index i) {  // inactive cells keep 0 (clear_written)
+            L.inv_diag[size_t(i)] = L.active[size_t(i)] ? 1.f / L.diag[size_t(i)] : 0.f;
+        });
         if (l + 1 < levels_.size()) coarsen(L, levels_[l + 1]);  // over this level's spans
     }
     for (Level& L : levels_) {
@@ -282,15 +258,7 @@ template <int D> void MultigridPreconditioner<D>::find_spans(Level& L) const {
     const Index rows = L.n / nx;
     std::vector<std::pair<int, int>> old(size_t(rows), {0, 0});
     if (L.span.size() == size_t(rows)) old.swap(L.span);
-    L.span.assign(size_t(rows), {0, 0});
-#pragma omp parallel for schedule(static)
-    for (Index row = 0; row < rows; ++row) {
-        const char* act = L.active.data() + row * nx;
-        int lo = 0, hi = nx;
-        while (lo < nx && !act[lo]) ++lo;
-        while (hi > lo && !act[hi - 1]) --hi;
-        L.span[size_t(row)] = {lo, hi};
-    }
+    L.span = row_ranges(L.n, nx, [&](Index i) { return L.active[size_t(i)] != 0; });
     find_bands(L);
     // x and r are zero outside the spans from here on (the kernels write only inside them): the
     // last set-up's spans, where they wrote, are cleared with the new ones.

@@ -220,15 +220,7 @@ template <int D> void PoissonSystem<D>::finish(const FaceField<D>& u_star, Real 
     }
     // Each row's unknowns lie in span_[row]: the loops below and apply() look only there.
     const int nx = g.res[0];
-    span_.assign(size_t(g.n_cells() / nx), {0, 0});
-#pragma omp parallel for schedule(static)
-    for (Index row = 0; row < Index(span_.size()); ++row) {
-        const char* unk = unknown_.data() + row * nx;
-        int lo = 0, hi = nx;
-        while (lo < nx && !unk[lo]) ++lo;
-        while (hi > lo && !unk[hi - 1]) --hi;
-        span_[size_t(row)] = {lo, hi};
-    }
+    span_ = row_ranges(g.n_cells(), nx, [&](Index i) { return unknown_[size_t(i)] != 0; });
     // Diagonal and right-hand side: (1/h) sum_f w_f (p_i - p_nb) = -div(u*)/dt - (1/h)(sum_lo w j - sum_hi w j).
     // The scale of b's terms (rhs_scale: PCG's test for a right side that is round-off) is a
     // magnitude, so it sums before it divides and multiplies by the reciprocals: four divisions

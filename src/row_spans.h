@@ -1,6 +1,7 @@
-// Where the cells below a threshold lie, row by row, and which faces can touch them: for the
-// loops over faces near the liquid, which skip the rest of each row of the face grid instead of
-// testing its faces one by one (docs/performance.md).
+// Where the cells of a kind lie, row by row (the cells below a threshold, the unknowns, the
+// active cells of a level), and which faces can touch them: for the loops over faces near the
+// liquid, which skip the rest of each row of the face grid instead of testing its faces one by
+// one (docs/performance.md).
 #pragma once
 #include "grid.h"
 
@@ -10,21 +11,25 @@
 
 namespace aq {
 
-// Per row of cells along x, the range [lo, hi) that holds its cells with phi < threshold (lo = hi:
-// none).
-template <int D> std::vector<std::pair<int, int>> cell_row_spans(const CellField<D>& phi, Real threshold) {
-    const int nx = phi.shape.res[0];
-    const Index rows = phi.shape.n_cells() / nx;
+// Per row of nx points along x (the n points in rows, flat index row * nx + x), the range
+// [lo, hi) that holds the points where in(i) holds (lo = hi: none), the rows in parallel.
+template <class In> std::vector<std::pair<int, int>> row_ranges(Index n, int nx, In&& in) {
+    const Index rows = n / nx;
     std::vector<std::pair<int, int>> span(size_t(rows), {0, 0});
 #pragma omp parallel for schedule(static)
     for (Index row = 0; row < rows; ++row) {
-        const Real* p = phi.data.data() + row * nx;
+        const Index base = row * nx;
         int lo = 0, hi = nx;
-        while (lo < nx && !(p[lo] < threshold)) ++lo;
-        while (hi > lo && !(p[hi - 1] < threshold)) --hi;
+        while (lo < nx && !in(base + lo)) ++lo;
+        while (hi > lo && !in(base + hi - 1)) --hi;
         span[size_t(row)] = {lo, hi};
     }
     return span;
+}
+
+// Per row of cells along x, the range that holds its cells with phi < threshold.
+template <int D> std::vector<std::pair<int, int>> cell_row_spans(const CellField<D>& phi, Real threshold) {
+    return row_ranges(phi.shape.n_cells(), phi.shape.res[0], [&](Index i) { return phi[i] < threshold; });
 }
 
 // The range [x0, x1) of the row of axis-a faces whose first face is c (c[0] = 0; row: its index
@@ -48,6 +53,21 @@ std::pair<int, int> face_row_range(const IVec<D>& res, const std::vector<std::pa
         hi = std::max(hi, h);
     }
     return lo < hi ? std::pair<int, int>{lo, hi} : std::pair<int, int>{0, 0};
+}
+
+// f(c, i) for the points of each row's range (ranges: one per row along x of a box of resolution
+// r; c the point's coordinates, i its flat index), the rows shared among the threads.
+template <int D, class F> void for_each_in_row_ranges(const IVec<D>& r, const std::vector<std::pair<int, int>>& ranges, F&& f) {
+#pragma omp parallel for schedule(static)
+    for (Index row = 0; row < Index(ranges.size()); ++row) {
+        const auto [x0, x1] = ranges[size_t(row)];
+        if (x0 >= x1) continue;
+        IVec<D> c = GridShape<D>::unflat(r, row * r[0]);
+        for (int x = x0; x < x1; ++x) {
+            c[0] = x;
+            f(static_cast<const IVec<D>&>(c), row * r[0] + x);
+        }
+    }
 }
 
 // f(c, f) for the faces of axis a (c: coordinates in the face grid, f: flat index) in each row's

@@ -3,6 +3,7 @@
 
 #include "interpolate.h"
 #include "level_set.h"
+#include "overlap.h"
 
 #include <algorithm>
 #include <cmath>

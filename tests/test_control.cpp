@@ -4,6 +4,7 @@
 #include "control.h"
 #include "level_set.h"
 #include "liquid_solver.h"
+#include "overlap.h"
 #include "shapes.h"
 #include "test_helpers.h"
 #include "volume_match.h"

@@ -2,6 +2,7 @@
 // set; the plain level set's loss is measured beside it.
 #include "level_set.h"
 #include "liquid_solver.h"
+#include "overlap.h"
 #include "shapes.h"
 #include "test_helpers.h"
 

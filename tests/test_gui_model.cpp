@@ -2,6 +2,7 @@
 // obeys its commands and a painted target drives the liquid, the view picture and the J overlay
 // are geometrically right, and a scene with painted sketches round-trips through a file.
 #include "gui_state.h"
+#include "overlap.h"
 #include "sim_worker.h"
 #include "view_image.h"
 

@@ -2,6 +2,7 @@
 // the curvature accurate; volume and IoU.
 #include "interpolate.h"
 #include "level_set.h"
+#include "overlap.h"
 #include "test_helpers.h"
 
 #include <cmath>

@@ -1,5 +1,6 @@
 // Tests of the sketch canvas (SPEC §4 sketch targets; sim2d/sketch_canvas.h): brush areas against
 // the capsule's, erasing, the signed distance of a painted disc, and the PNG round trip.
+#include "overlap.h"
 #include "sketch_canvas.h"
 #include "target_image_fixtures.h"  // max_error, k_pi
 #include "test_helpers.h"

@@ -10,6 +10,7 @@
 #include "liquid_solver.h"
 #include "level_set.h"
 #include "ordered_sum.h"
+#include "overlap.h"
 #include "particle_level_set.h"
 #include "shapes.h"
 #include "test_helpers.h"

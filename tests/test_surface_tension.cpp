@@ -3,6 +3,7 @@
 // currents are printed (docs/validation.md).
 #include "level_set.h"
 #include "liquid_solver.h"
+#include "overlap.h"
 #include "shapes.h"
 #include "test_helpers.h"
 

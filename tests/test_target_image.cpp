@@ -1,6 +1,7 @@
 // Tests of the 2D picture targets (SPEC §4): coverage from images and text, exact area
 // resampling onto the grid, Euclidean signed distances in metres (bad input and `aquaform sdf`
 // are in test_target_image_io.cpp). Every picture is drawn at run time into a scratch folder.
+#include "overlap.h"
 #include "target_image_fixtures.h"
 
 using namespace target_image_test;
