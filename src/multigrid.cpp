@@ -16,33 +16,122 @@ using namespace mg;
 
 template <int D> MultigridPreconditioner<D>::MultigridPreconditioner(const MultigridOptions& options) : opt_(options) {}
 
+namespace {
+
+// The grid's flat index of the first cell of row `row` of a level's box (res, its origin org in a
+// grid of size full), or -1 for a row past the grid's far side.
+template <int D> Index grid_row_start(const IVec<D>& res, const IVec<D>& org, const IVec<D>& full, Index row) {
+    IVec<D> c = GridShape<D>::unflat(res, row * res[0]);
+    c += org;
+    for (int a = 1; a < D; ++a)
+        if (c[a] >= full[a]) return -1;
+    return GridShape<D>::flat(full, c);
+}
+
+}  // namespace
+
+template <int D> void MultigridPreconditioner<D>::allocate(Level& L, const IVec<D>& res) {
+    L.res = res;
+    L.n = GridShape<D>::count(res);
+    Index s = 1;
+    for (int a = 0; a < D; ++a) { L.stride[size_t(a)] = s; s *= res[a]; }
+    const size_t n = size_t(L.n);
+    assign_large(L.diag, n, 0.f);
+    assign_large(L.inv_diag, n, 0.f);
+    for (int a = 0; a < D; ++a) {
+        assign_large(L.up[size_t(a)], n, 0.f);
+        assign_large(L.wfar[size_t(a)], n, 0.25f);
+    }
+    assign_large(L.active, n, char(0));
+    assign_large(L.anchored, n, char(0));
+    assign_large(L.x, n, 0.f);
+    assign_large(L.b, n, 0.f);
+    assign_large(L.r, n, 0.f);
+    L.written.clear();
+    L.span.clear();
+}
+
+// The levels of a grid, halved down to at most coarsest_cells cells: as many as for levels that
+// held their whole grids, so that the hierarchy does not depend on where the liquid is. Each
+// holds a box of its grid, placed by place_levels.
 template <int D> void MultigridPreconditioner<D>::build_levels(const IVec<D>& res0) {
-    if (!levels_.empty() && levels_[0].res == res0) return;  // same grid: the storage is reused
+    if (!levels_.empty() && levels_[0].full == res0) return;  // same grid: the storage is reused
     levels_.clear();
     IVec<D> res = res0;
     for (;;) {
         Level L;
-        L.res = res;
-        L.n = GridShape<D>::count(res);
-        L.solo = L.n <= opt_.solo_cells;
-        Index s = 1;
-        for (int a = 0; a < D; ++a) { L.stride[size_t(a)] = s; s *= res[a]; }
-        const size_t n = size_t(L.n);
-        assign_large(L.diag, n, 0.f);
-        assign_large(L.inv_diag, n, 0.f);
-        for (int a = 0; a < D; ++a) {
-            assign_large(L.up[size_t(a)], n, 0.f);
-            assign_large(L.wfar[size_t(a)], n, 0.25f);
-        }
-        assign_large(L.active, n, char(0));
-        assign_large(L.anchored, n, char(0));
-        assign_large(L.x, n, 0.f);
-        assign_large(L.b, n, 0.f);
-        assign_large(L.r, n, 0.f);
+        L.full = res;
         levels_.push_back(std::move(L));
         if (GridShape<D>::count(res) <= opt_.coarsest_cells || (res.array() <= 1).all()) break;
         res = (res.array() + 1) / 2;
     }
+}
+
+namespace {
+
+// A level's box [lo, hi) of its grid (size full; hi exclusive), with its origin even (so that a
+// cell's block is its box coordinates halved plus a constant, as in the grid, and its colour the
+// parity of its box coordinates' sum), and odd along every axis but the slowest, so that the
+// parity of a cell's flat index in the box is its colour: a slab's cells of one colour are every
+// other cell (the smoother's slab runs; multigrid_smooth.cpp). That may take it one cell past the
+// grid's far side: such a cell is never active.
+template <int D> std::pair<IVec<D>, IVec<D>> level_box(IVec<D> lo, IVec<D> hi, const IVec<D>& full) {
+    for (int a = 0; a < D; ++a) {
+        lo[a] = std::max(0, lo[a]) & ~1;
+        hi[a] = std::clamp(hi[a], lo[a] + 1, full[a]);
+        if (a < D - 1 && (hi[a] - lo[a]) % 2 == 0) hi[a] += 1;
+    }
+    return {lo, IVec<D>(hi - lo)};
+}
+
+}  // namespace
+
+// The finest level's box: the unknowns' bounding box, 2 cells wider on each side (the liquid
+// moves about a cell a step, and a new box means new storage). A free surface's liquid is a
+// fraction of its grid, and the levels' rows are then the liquid's, next to each other in memory:
+// at 128^3 the dam break's finest rows were 32 active cells every 128, and its V-cycle 1.6x slower
+// than with the boxes (docs/performance.md).
+template <int D> std::pair<IVec<D>, IVec<D>> MultigridPreconditioner<D>::finest_box(const PoissonSystem<D>& A) {
+    const IVec<D> full = A.grid().res;
+    const auto& spans = A.spans();
+    IVec<D> lo = full, hi = IVec<D>::Zero();  // hi exclusive
+    IVec<D> c = IVec<D>::Zero();
+    for (size_t row = 0; row < spans.size(); ++row, GridShape<D>::next_row(full, c)) {
+        const auto [x0, x1] = spans[row];
+        if (x0 >= x1) continue;
+        lo[0] = std::min(lo[0], x0);
+        hi[0] = std::max(hi[0], x1);
+        for (int a = 1; a < D; ++a) {
+            lo[a] = std::min(lo[a], c[a]);
+            hi[a] = std::max(hi[a], c[a] + 1);
+        }
+    }
+    if ((hi.array() <= lo.array()).any()) { lo.setZero(); hi = IVec<D>::Ones(); }  // no unknowns
+    constexpr int slack = 2;
+    return level_box<D>(IVec<D>(lo.array() - slack), IVec<D>(hi.array() + slack), full);
+}
+
+// New boxes only when the unknowns leave the finest one, or fill much less of it than a new one.
+// A coarse level's box holds the blocks of the finer box's cells and one more on each side (the
+// far block a cell interpolates from, which the grid has unless at its side), so that prolong_add
+// and restrict_to find in the box every block they would in the grid.
+template <int D> void MultigridPreconditioner<D>::place_levels(const PoissonSystem<D>& A) {
+    build_levels(A.grid().res);
+    Level& L = levels_[0];
+    const auto [org, res] = finest_box(A);
+    const bool fresh = L.x.empty();
+    const bool inside = !fresh && (org.array() >= L.org.array()).all() && ((org + res).array() <= (L.org + L.res).array()).all();
+    if (inside && double(L.n) <= 1.5 * double(GridShape<D>::count(res))) return;
+    L.org = org;
+    allocate(L, res);
+    for (size_t l = 1; l < levels_.size(); ++l) {
+        const Level& f = levels_[l - 1];
+        Level& c = levels_[l];
+        const auto [corg, cres] = level_box<D>(IVec<D>(f.org.array() / 2 - 1), IVec<D>((f.org + f.res).array() / 2 + 2), c.full);
+        c.org = corg;
+        allocate(c, cres);
+    }
+    for (Level& V : levels_) V.solo = V.n <= opt_.solo_cells;
 }
 
 // The set-up writes a level's coefficients only where its cells can be active (the rows' ranges
@@ -58,19 +147,31 @@ template <int D> void MultigridPreconditioner<D>::clear_written(Level& L) const 
     });
 }
 
-// The unknowns lie in the system's spans, and so do the couplings (zero but between two unknowns).
+// The unknowns lie in the system's spans, and so do the couplings (zero but between two unknowns);
+// all of them lie in the finest level's box (finest_box).
 template <int D> void MultigridPreconditioner<D>::load_finest(const PoissonSystem<D>& A) {
     Level& L = levels_[0];
     clear_written(L);
-    L.written = A.spans();
-    for_each_in_row_ranges<D>(L.res, L.written, [&](const IVec<D>&, Index i) {
-        const bool unk = A.unknown()[size_t(i)] && A.diag()[size_t(i)] > 0;
-        L.diag[size_t(i)] = unk ? float(A.diag()[size_t(i)]) : 0.f;
-        L.active[size_t(i)] = unk;
-        // Structural, from the assembly's own (double) analysis: no float test decides it below.
-        L.anchored[size_t(i)] = unk && A.null_component()[size_t(i)] < 0;
-        for (int a = 0; a < D; ++a) L.up[size_t(a)][size_t(i)] = float(A.up(a)[size_t(i)]);
-    });
+    const int nx = L.res[0], ox = L.org[0];
+    const Index rows = L.n / nx;
+    L.written.assign(size_t(rows), {0, 0});
+#pragma omp parallel for schedule(static)
+    for (Index row = 0; row < rows; ++row) {
+        const Index g0 = grid_row_start<D>(L.res, L.org, L.full, row);  // the grid's flat index of the row's first box cell
+        if (g0 < 0) continue;
+        const auto [x0, x1] = A.spans()[size_t((g0 - ox) / L.full[0])];
+        if (x0 >= x1) continue;
+        L.written[size_t(row)] = {x0 - ox, x1 - ox};
+        for (int x = x0; x < x1; ++x) {
+            const size_t i = size_t(row * nx + x - ox), gi = size_t(g0 + x - ox);
+            const bool unk = A.unknown()[gi] && A.diag()[gi] > 0;
+            L.diag[i] = unk ? float(A.diag()[gi]) : 0.f;
+            L.active[i] = unk;
+            // Structural, from the assembly's own (double) analysis: no float test decides it below.
+            L.anchored[i] = unk && A.null_component()[gi] < 0;
+            for (int a = 0; a < D; ++a) L.up[size_t(a)][i] = float(A.up(a)[gi]);
+        }
+    }
 }
 
 // A_c = 1/2 P0^T A P0 (multigrid.h): coarse coupling = half the fine couplings across the coarse
@@ -79,7 +180,10 @@ template <int D> void MultigridPreconditioner<D>::coarsen(const Level& f, Level&
     clear_written(c);
     // A coarse cell can be active only over an active child: per coarse row, the range over the
     // spans of its 2^(D-1) rows of children (f.span), halved.
-    const IVec<D> fres = f.res;
+    // The levels are boxes of their grids (Level::org, even): the children of c's block C are the
+    // fine grid's 2 (C + c.org) + {0, 1}, less f.org in f's box, and may lie outside it (then they
+    // are not active).
+    const IVec<D> fres = f.res, forg = f.org, corg = c.org;
     const int cnx = c.res[0], fnx = fres[0];
     const Index c_rows = c.n / cnx;
     c.written.assign(size_t(c_rows), {0, 0});
@@ -91,8 +195,8 @@ template <int D> void MultigridPreconditioner<D>::coarsen(const Level& f, Level&
             IVec<D> q = IVec<D>::Zero();
             bool in = true;
             for (int a = 1; a < D; ++a) {
-                q[a] = 2 * C[a] + ((k >> (a - 1)) & 1);
-                in = in && q[a] < fres[a];
+                q[a] = 2 * (C[a] + corg[a]) + ((k >> (a - 1)) & 1) - forg[a];
+                in = in && q[a] >= 0 && q[a] < fres[a];
             }
             if (!in) continue;
             const auto [l, h] = f.span[size_t(GridShape<D>::flat(fres, q) / fnx)];
@@ -100,7 +204,7 @@ template <int D> void MultigridPreconditioner<D>::coarsen(const Level& f, Level&
             lo = std::min(lo, l);
             hi = std::max(hi, h);
         }
-        if (lo < hi) c.written[size_t(R)] = {lo / 2, (hi + 1) / 2};
+        if (lo < hi) c.written[size_t(R)] = {(lo + forg[0]) / 2 - corg[0], (hi + forg[0] + 1) / 2 - corg[0]};
     }
     // A_c = 1/2 P0^T A P0 over those ranges.
     for_each_in_row_ranges<D>(c.res, c.written, [&](const IVec<D>& C, Index I) {
@@ -108,11 +212,11 @@ template <int D> void MultigridPreconditioner<D>::coarsen(const Level& f, Level&
         bool anchored = false;
         std::array<double, D> up{};
         for (int k = 0; k < DimTraits<D>::n_corners; ++k) {
-            IVec<D> q;
+            IVec<D> q;  // in f's box; its parity along each axis is the grid's (f.org is even)
             bool in = true;
             for (int a = 0; a < D; ++a) {
-                q[a] = 2 * C[a] + ((k >> a) & 1);
-                in = in && q[a] < fres[a];
+                q[a] = 2 * (C[a] + corg[a]) + ((k >> a) & 1) - forg[a];
+                in = in && q[a] >= 0 && q[a] < fres[a];
             }
             if (!in) continue;
             Index i = 0;
@@ -234,7 +338,7 @@ template <int D> void MultigridPreconditioner<D>::factor_coarsest() {
 }
 
 template <int D> void MultigridPreconditioner<D>::setup(const PoissonSystem<D>& A) {
-    build_levels(A.grid().res);
+    place_levels(A);
     load_finest(A);
     for (size_t l = 0; l < levels_.size(); ++l) {
         Level& L = levels_[l];
@@ -323,26 +427,30 @@ namespace {
 // coarse index along x.
 template <int D> struct CoarseRows {
     std::array<Index, (1 << (D - 1))> rows{};
-    CoarseRows(const IVec<D>& q, const IVec<D>& cres, const std::array<Index, D>& cstride) {
+    // q: the fine row's first cell in its level's box (origin forg in its grid); the coarse level's
+    // box has origin corg and size cres in its grid of size cfull.
+    CoarseRows(const IVec<D>& q, const IVec<D>& forg, const IVec<D>& corg, const IVec<D>& cfull,
+               const std::array<Index, D>& cstride) {
         for (int k = 0; k < (1 << (D - 1)); ++k) {
             Index I = 0;
             for (int a = 1; a < D; ++a) {
-                const int own = q[a] / 2;
-                int nb = own + ((q[a] & 1) ? 1 : -1);
-                if (nb < 0 || nb >= cres[a]) nb = own;
-                I += Index(((k >> (a - 1)) & 1) ? nb : own) * cstride[size_t(a)];
+                const int qa = q[a] + forg[a], own = qa / 2;
+                int nb = own + ((qa & 1) ? 1 : -1);
+                if (nb < 0 || nb >= cfull[a]) nb = own;
+                I += Index((((k >> (a - 1)) & 1) ? nb : own) - corg[a]) * cstride[size_t(a)];
             }
             rows[size_t(k)] = I;
         }
     }
 };
 
-// Cell i of a fine row: its own and far coarse index along x (the far one clamped at a side).
-inline std::pair<int, int> coarse_x(int i, int cnx) {
-    const int own = i / 2;
-    int nb = own + ((i & 1) ? 1 : -1);
+// Cell x of a fine row (forg: its box's origin along x in its grid): its own and far coarse
+// block along x (the far one clamped at the grid's side; cnx blocks), in the coarse box (corg).
+inline std::pair<int, int> coarse_x(int x, int forg, int corg, int cnx) {
+    const int g = x + forg, own = g / 2;
+    int nb = own + ((g & 1) ? 1 : -1);
     if (nb < 0 || nb >= cnx) nb = own;
-    return {own, nb};
+    return {own - corg, nb - corg};
 }
 
 }  // namespace
@@ -358,20 +466,26 @@ template <int D> void MultigridPreconditioner<D>::restrict_to(const Level& f, co
     const int slabs = c.res[top], nx = f.res[0];
     const Index rows_per_slab = f.stride[size_t(top)] / nx;  // fine rows in one fine slab
     float* cb = c.b.data();
+    // The rounds go by the grid's slab K (not the box's), so that the terms keep their order
+    // wherever the box lies.
+    const int k_first = c.org[top], k_end = c.org[top] + slabs;
     for (int round = 0; round < 3; ++round) {
-        team_for((slabs - round + 2) / 3, f.solo, [&](Index m) {
+        team_for((k_end - round + 2) / 3, f.solo, [&](Index m) {
             const int K = round + 3 * int(m);
-            const Index first = Index(2 * K) * rows_per_slab, last = Index(std::min(2 * K + 2, f.res[top])) * rows_per_slab;
+            if (K < k_first) return;
+            // The fine slabs 2K, 2K + 1 of the grid, in f's box (Level::org).
+            const int k0 = std::clamp(2 * K - f.org[top], 0, f.res[top]), k1 = std::clamp(2 * K + 2 - f.org[top], 0, f.res[top]);
+            const Index first = Index(k0) * rows_per_slab, last = Index(k1) * rows_per_slab;
             for_rows<D>(f.res, first, last, [&](Index row, const IVec<D>& q) {
                 const auto [lo, hi] = f.span[size_t(row)];
                 if (lo >= hi) return;
                 const Index base = row * nx;
-                const CoarseRows<D> cr(q, c.res, c.stride);
+                const CoarseRows<D> cr(q, f.org, c.org, c.full, c.stride);
                 for (int x = lo; x < hi; ++x) {
                     const Index i = base + x;
                     const float r = f.r[size_t(i)];
                     if (r == 0 || !f.active[size_t(i)]) continue;
-                    const auto [own0, nb0] = coarse_x(x, c.res[0]);
+                    const auto [own0, nb0] = coarse_x(x, f.org[0], c.org[0], c.full[0]);
                     float w_own[D], w_far[D];
                     for (int a = 0; a < D; ++a) {
                         w_far[a] = f.wfar[size_t(a)][size_t(i)];
@@ -400,12 +514,12 @@ template <int D> void MultigridPreconditioner<D>::prolong_add(const Level& c, co
     band_rows<D>(f.res, f.bands, f.solo, [&](Index row, const IVec<D>& q) {
         const auto [lo, hi] = f.span[size_t(row)];
         if (lo >= hi) return;
-        const CoarseRows<D> cr(q, c.res, c.stride);
+        const CoarseRows<D> cr(q, f.org, c.org, c.full, c.stride);
         const Index base = row * nx;
         for (int x = lo; x < hi; ++x) {
             const Index i = base + x;
             if (!f.active[size_t(i)]) continue;
-            const auto [own0, nb0] = coarse_x(x, c.res[0]);
+            const auto [own0, nb0] = coarse_x(x, f.org[0], c.org[0], c.full[0]);
             float wf[D];
             for (int a = 0; a < D; ++a) wf[a] = f.wfar[size_t(a)][size_t(i)];
             float s = 0;
@@ -462,21 +576,26 @@ template <int D> void MultigridPreconditioner<D>::vcycle(size_t l) const {
 
 template <int D> void MultigridPreconditioner<D>::apply(const std::vector<Real>& r, std::vector<Real>& z) const {
     const Level& L = levels_[0];
-    const Index n = L.n;
-    z.resize(size_t(n));
+    z.resize(size_t(GridShape<D>::count(L.full)));
     // One parallel region for the whole V-cycle: the kernels share their loops within it.
 #pragma omp parallel if (!L.solo)
     {
         // Within the spans only: b is not read outside them, and z is zero there (x is).
+        // The level is a box of the grid (Level::org): box cell i of a row is the grid's g + i.
+        auto grid_offset = [&](Index row) { return grid_row_start<D>(L.res, L.org, L.full, row) - row * L.res[0]; };
         for_each_row<D>(L.res, L.solo, [&](Index row, const IVec<D>&) {
             const auto [lo, hi] = L.span[size_t(row)];
+            if (lo >= hi) return;
+            const Index g = grid_offset(row);
             for (Index i = row * L.res[0] + lo; i < row * L.res[0] + hi; ++i)
-                L.b[size_t(i)] = L.active[size_t(i)] ? float(r[size_t(i)]) : 0.f;
+                L.b[size_t(i)] = L.active[size_t(i)] ? float(r[size_t(g + i)]) : 0.f;
         });
         vcycle(0);
         for_each_row<D>(L.res, L.solo, [&](Index row, const IVec<D>&) {
             const auto [lo, hi] = L.span[size_t(row)];
-            for (Index i = row * L.res[0] + lo; i < row * L.res[0] + hi; ++i) z[size_t(i)] = L.x[size_t(i)];
+            if (lo >= hi) return;
+            const Index g = grid_offset(row);
+            for (Index i = row * L.res[0] + lo; i < row * L.res[0] + hi; ++i) z[size_t(g + i)] = L.x[size_t(i)];
         });
     }
 }

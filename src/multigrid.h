@@ -55,7 +55,10 @@ public:
 
 private:
     struct Level {
-        IVec<D> res;
+        // A level holds a box of its grid (place_levels): its cells c are the grid's c + org, and
+        // full is the grid's size.
+        IVec<D> org = IVec<D>::Zero(), full = IVec<D>::Zero();
+        IVec<D> res = IVec<D>::Zero();
         Index n = 0;
         bool solo = false;                     // run by one thread (at most solo_cells cells)
         std::array<Index, D> stride{};
@@ -72,6 +75,9 @@ private:
     };
 
     void build_levels(const IVec<D>& res0);
+    static std::pair<IVec<D>, IVec<D>> finest_box(const PoissonSystem<D>& A);
+    void place_levels(const PoissonSystem<D>& A);
+    static void allocate(Level& L, const IVec<D>& res);
     void load_finest(const PoissonSystem<D>& A);
     void clear_written(Level& L) const;
     void coarsen(const Level& f, Level& c) const;

@@ -103,8 +103,33 @@ template <int D> void MultigridPreconditioner<D>::smooth(const Level& L, int col
 
 // One half-sweep over slab k: the rows whose coordinate along the slowest axis is k (a row in 2D,
 // a plane of rows in 3D).
+//
+// A 3D slab with both neighbour slabs, in a level odd along x and y (the finest, finest_box), is
+// one run of every other cell from its first active row's span to its last's: a cell's colour is
+// then the parity of its flat index, and the cells between the rows' spans are inactive (x stays
+// 0: b and the inverse diagonal are 0 there) or outside the level's grid, whose couplings with
+// the rows' ends are 0, so every active cell takes colour_run_3d's terms in its order, those of
+// its missing neighbours adding zeros: the same values. The rows of the liquid are short (32
+// cells of the dam break at 128^3) and a row's set-up cost as much as its cells; one run a slab
+// took the smoothing from about 2.4 to 1.1 ns a cell (docs/performance.md).
 template <int D> void MultigridPreconditioner<D>::smooth_slab(const Level& L, int k, int color) const {
     const Index rows = L.stride[size_t(D - 1)] / L.res[0];
+    if constexpr (D == 3) {
+        if ((L.res[0] & 1) && (L.res[1] & 1) && k > 0 && k + 1 < L.res[2]) {
+            Index r0 = Index(k) * rows, r1 = Index(k + 1) * rows;
+            while (r0 < r1 && L.span[size_t(r0)].first >= L.span[size_t(r0)].second) ++r0;
+            while (r1 > r0 && L.span[size_t(r1 - 1)].first >= L.span[size_t(r1 - 1)].second) --r1;
+            if (r0 == r1) return;
+            const int nx = L.res[0];
+            const Index base = Index(k) * L.stride[2];  // odd, as the slabs' sizes are
+            const int lo = int((r0 - Index(k) * rows) * nx + L.span[size_t(r0)].first);
+            const int hi = int((r1 - 1 - Index(k) * rows) * nx + L.span[size_t(r1 - 1)].second);
+            const int first = lo + ((lo + int(base & 1) + color) & 1);  // flat index parity = colour
+            colour_run_3d(first, hi, L.up[0].data() + base, L.up[1].data() + base, L.stride[1], L.up[2].data() + base,
+                          L.stride[2], L.b.data() + base, L.inv_diag.data() + base, L.x.data() + base);
+            return;
+        }
+    }
     IVec<D> c = IVec<D>::Zero();
     c[D - 1] = k;
     for (Index row = Index(k) * rows; row < Index(k + 1) * rows; ++row, GridShape<D>::next_row(L.res, c)) smooth_row(L, row, c, color);
