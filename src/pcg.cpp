@@ -38,10 +38,14 @@ std::pair<Real, Real> dot2(const std::vector<Real>& x, const std::vector<Real>& 
     return {st[0], st[1]};
 }
 
-Real max_abs(const std::vector<Real>& x) {
+// max |x| over the rows' spans (x is zero elsewhere).
+Real max_abs(const std::vector<Real>& x, int nx, const Spans& spans) {
+    const Index rows = Index(spans.size());
     Real m = 0;
 #pragma omp parallel for reduction(max : m) schedule(static)
-    for (Index i = 0; i < Index(x.size()); ++i) m = std::max(m, std::abs(x[size_t(i)]));
+    for (Index row = 0; row < rows; ++row)
+        for (Index i = row * nx + spans[size_t(row)].first; i < row * nx + spans[size_t(row)].second; ++i)
+            m = std::max(m, std::abs(x[size_t(i)]));
     return m;
 }
 
@@ -145,25 +149,34 @@ template <int D> SolveResult PcgSolver<D>::solve(const PoissonSystem<D>& A, std:
         if (!A.unknown()[size_t(i)]) x[size_t(i)] = 0;
     A.project_null_space(x);
     SolveResult res;
-    const Real b_norm = max_abs(b);
+    const int nx = A.grid().res[0];
+    const Spans& spans = A.spans();
+    const Real b_norm = max_abs(b, nx, spans);  // b is zero off the unknowns
     if (b_norm <= 1e-13 * A.rhs_scale() || b_norm == 0) {  // b is round-off: the answer is p = const
         std::fill(x.begin(), x.end(), 0);
         res.converged = true;
         return res;
     }
-    for (std::vector<Real>* v : {&r_, &z_, &s_, &q_})
-        if (v->size() != n) assign_large(*v, n, Real(0));  // huge pages for the 3D vectors
-    // The kernels below write only the rows' spans of unknowns, which change with the system:
-    // z starts at zero everywhere (s is copied from it, r and q are written whole).
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < Index(n); ++i) z_[size_t(i)] = 0;
-    const int nx = A.grid().res[0];
-    const Spans& spans = A.spans();
-    A.apply(x, q_);
-#pragma omp parallel for schedule(static)
-    for (Index i = 0; i < Index(n); ++i) r_[size_t(i)] = b[size_t(i)] - q_[size_t(i)];
+    // The vectors are written only in the rows' spans of unknowns (as b and A x are zero outside
+    // them): those of the last solve are cleared, and the new ones, where z may be left as it is
+    // (the multigrid writes its active cells only). At 128^3 the dam break's unknowns are an eighth
+    // of the grid, and whole-grid passes here took about a tenth of its solve.
+    if (r_.size() != n || last_nx_ != nx || last_spans_.size() != spans.size()) {  // another grid
+        for (std::vector<Real>* v : {&r_, &z_, &s_, &q_}) assign_large(*v, n, Real(0));  // huge pages for the 3D vectors
+    } else {
+        for (const Spans* sp : {static_cast<const Spans*>(&last_spans_), &spans})
+            for_each_span(nx, *sp, [&](Index lo, Index hi) {
+                for (std::vector<Real>* v : {&r_, &z_, &s_, &q_}) std::fill(v->begin() + lo, v->begin() + hi, Real(0));
+            });
+    }
+    last_spans_ = spans;
+    last_nx_ = nx;
+    A.apply_in_spans(x, q_);
+    for_each_span(nx, spans, [&](Index lo, Index hi) {
+        for (Index i = lo; i < hi; ++i) r_[size_t(i)] = b[size_t(i)] - q_[size_t(i)];
+    });
     A.project_null_space(r_);
-    res.residual = max_abs(r_) / b_norm;
+    res.residual = max_abs(r_, nx, spans) / b_norm;
     if (res.residual <= tol) { res.converged = true; return res; }
 
     const auto t0 = std::chrono::steady_clock::now();
@@ -171,7 +184,7 @@ template <int D> SolveResult PcgSolver<D>::solve(const PoissonSystem<D>& A, std:
     A_ = &A;
     res.ms_setup = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     precondition(r_, z_);
-    s_ = z_;
+    for_each_span(nx, spans, [&](Index lo, Index hi) { std::copy(z_.begin() + lo, z_.begin() + hi, s_.begin() + lo); });
     Real rho = dot(z_, r_, nx, spans);
     for (res.iters = 1; res.iters <= max_iters; ++res.iters) {
         A.apply_in_spans(s_, q_);  // q is zero outside the spans since the first apply

@@ -54,6 +54,8 @@ private:
     std::unique_ptr<Preconditioner<D>> precon_;
     const PoissonSystem<D>* A_ = nullptr;
     std::vector<Real> r_, z_, s_, q_;
+    std::vector<std::pair<int, int>> last_spans_;  // where the last solve wrote them (PoissonSystem::spans)
+    int last_nx_ = 0;                              // of rows this long
 };
 
 }  // namespace aq
