@@ -3,6 +3,7 @@
 
 #include "big_array.h"
 #include "interpolate.h"
+#include "ordered_sum.h"
 #include "row_spans.h"
 
 #include <algorithm>
@@ -92,29 +93,71 @@ template <int D, class F> void for_each_run(const IVec<D>& r, F&& f) {
     for_each_run_within<D>(r, [&](Index, const IVec<D>&) { return std::pair<int, int>{0, r[0]}; }, f);
 }
 
-// The cells whose clamped cubic sample after a back-trace of dt is their own value, exactly:
-// those whose box of radius R holds that one finite value, R covering the 4^D stencil around
-// any departure point (the trace moves at most dt max|u| along each axis). Such a sample is
-// clamped to the range of 2^D equal values, which is that value. phi is constant far from the
-// interface, where the redistancing's narrow band clamps it (level_set.h): there this skips the
-// trace and gives the same bits. Empty when nothing can be skipped (a non-finite velocity).
-template <int D> std::vector<char> must_trace(const CellField<D>& q, const FaceField<D>& u, Real dt) {
+// The cells that must be traced, per row along x (a range [lo, hi), empty: none), or nothing when
+// every cell must be (a non-finite velocity). A cell need not be whose clamped cubic sample after a
+// back-trace of dt is its own value, exactly: one whose box of radius R holds that one finite
+// value, R covering the 4^D stencil around any departure point (the trace moves at most
+// dt max|u| along each axis). Such a sample is clamped to the range of 2^D equal values, which is
+// that value, so tracing it too gives the same bits: the ranges hold every cell within R of one
+// that differs from a neighbour (or is not finite), and may hold more. phi is constant far from
+// the interface, where the redistancing's narrow band clamps it (level_set.h): there this skips
+// the trace. Each row's range of such cells, grown by R along x and then to the rows within R
+// along the other axes (the ranges' hull): at 128^3 the mask of every cell and its dilation took
+// about 10 ms of the dam break's step (docs/performance.md).
+template <int D> std::vector<std::pair<int, int>> must_trace(const CellField<D>& q, const FaceField<D>& u, Real dt) {
     const GridShape<D>& g = q.shape;
     const Real reach = std::abs(dt) * max_face_speed(u) / g.h;  // cells, along each axis
     if (!(reach < 1e6)) return {};  // NaN too: a velocity that is not finite
     const int radius = int(std::ceil(reach * (1 + 1e-9) + 1e-9)) + 2;
-    // Cells that differ from a neighbour (or are not finite), grown by the radius.
-    std::vector<char> differs(size_t(g.n_cells()), 0);
-    for_each_cell(g, [&](const IVec<D>& c, Index i) {
-        const Real v = q[i];
-        bool d = !std::isfinite(v);
-        for (int a = 0; a < D && !d; ++a) {
-            const Index st = GridShape<D>::stride(g.res, a);
-            d = (c[a] > 0 && q[i - st] != v) || (c[a] + 1 < g.res[a] && q[i + st] != v);
+    const int nx = g.res[0];
+    const Index rows = g.n_cells() / nx;
+    std::vector<std::pair<int, int>> range(size_t(rows), {0, 0});
+#pragma omp parallel
+    {
+        const auto [r0, r1] = my_static_share(rows);
+        for_rows<D>(g.res, r0, r1, [&](Index row, IVec<D> c) {
+            const Index base = row * nx;
+            auto differs = [&](int x) {
+                const Index i = base + x;
+                const Real v = q[i];
+                if (!std::isfinite(v)) return true;
+                if ((x > 0 && q[i - 1] != v) || (x + 1 < nx && q[i + 1] != v)) return true;
+                for (int a = 1; a < D; ++a) {
+                    const Index st = GridShape<D>::stride(g.res, a);
+                    if ((c[a] > 0 && q[i - st] != v) || (c[a] + 1 < g.res[a] && q[i + st] != v)) return true;
+                }
+                return false;
+            };
+            int lo = 0, hi = nx;
+            while (lo < nx && !differs(lo)) ++lo;
+            while (hi > lo && !differs(hi - 1)) --hi;
+            if (lo < hi) range[size_t(row)] = {std::max(0, lo - radius), std::min(nx, hi + radius)};
+        });
+    }
+    // Along each other axis a, the hull of the ranges of the rows within the radius.
+    Index stride = 1;  // rows between neighbours along a
+    for (int a = 1; a < D; ++a) {
+        const int m = g.res[a];
+        const Index inner = stride, outer = rows / (stride * m);
+        std::vector<std::pair<int, int>> grown(range.size(), {0, 0});
+#pragma omp parallel for schedule(static)
+        for (Index t = 0; t < outer * inner; ++t) {
+            const Index o = t / inner, j = t % inner, base = o * inner * m + j;
+            for (int k = 0; k < m; ++k) {
+                int lo = nx, hi = 0;
+                for (int l = std::max(0, k - radius); l <= std::min(m - 1, k + radius); ++l) {
+                    const auto [rl, rh] = range[size_t(base + Index(l) * inner)];
+                    if (rl >= rh) continue;
+                    lo = std::min(lo, rl);
+                    hi = std::max(hi, rh);
+                }
+                if (lo < hi) grown[size_t(base + Index(k) * inner)] = {lo, hi};
+            }
         }
-        differs[size_t(i)] = d;
-    });
-    return dilate_box<D>(g.res, differs, radius);
+        range.swap(grown);
+        stride *= m;
+    }
+    return range;
 }
 
 }  // namespace
@@ -123,7 +166,7 @@ template <int D> void advect_scalar(const CellField<D>& q, const FaceField<D>& u
     const GridShape<D>& g = q.shape;
     q_new.shape = g;
     q_new.data.resize(q.data.size());
-    const std::vector<char> trace = cubic ? must_trace(q, u, dt) : std::vector<char>{};
+    const std::vector<std::pair<int, int>> trace = cubic ? must_trace(q, u, dt) : std::vector<std::pair<int, int>>{};
     // trace_back_from's midpoint rule, a run at a time (for_each_run).
     for_each_run<D>(g.res, [&](IVec<D> c, Index i0, int m) {
         Vec<D> x[k_run], mid[k_run], v[k_run];
@@ -131,8 +174,9 @@ template <int D> void advect_scalar(const CellField<D>& q, const FaceField<D>& u
         Index cell[k_run];
         int n = 0;
         const int x_first = c[0];
+        const auto [t_lo, t_hi] = trace.empty() ? std::pair<int, int>{0, g.res[0]} : trace[size_t(i0 / g.res[0])];
         for (int k = 0; k < m; ++k) {
-            if (!trace.empty() && !trace[size_t(i0 + k)]) {
+            if (x_first + k < t_lo || x_first + k >= t_hi) {
                 q_new[i0 + k] = q[i0 + k];  // what the clamped sample gives (must_trace)
                 continue;
             }
