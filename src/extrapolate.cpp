@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <utility>
 
 namespace aq {
@@ -35,15 +36,27 @@ template <int D> inline Real phi_at_face(const CellField<D>& phi, int a, const I
 // one with its value, one to fill by its place in this list (32 bits: a list of 2^31 faces would
 // need hundreds of GB). A sweep reads only these lists and the known flags and values of the
 // faces to fill, kept in list order, not the whole grid's: at 128^3 it was bound by those reads.
+// An allocator whose resize leaves new elements of a trivial type uninitialized: the lists below
+// are written whole, in parallel, right after their resize, and value-initializing them first
+// was a serial pass over about 25 MB an axis at 128^3 (docs/performance.md).
+template <class T> struct UninitializedAllocator : std::allocator<T> {
+    template <class U> struct rebind { using other = UninitializedAllocator<U>; };
+    UninitializedAllocator() = default;
+    template <class U> UninitializedAllocator(const UninitializedAllocator<U>&) noexcept {}
+    template <class U> void construct(U* p) noexcept { ::new (static_cast<void*>(p)) U; }
+    template <class U, class... Args> void construct(U* p, Args&&... args) { ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...); }
+};
+template <class T> using ListOf = std::vector<T, UninitializedAllocator<T>>;
+
 template <int D> struct FillRows {
     static constexpr std::int32_t k_none = -1, k_given = -2;
     IVec<D> lo, box;
     std::vector<Index> start;
-    std::vector<Index> face;
+    ListOf<Index> face;
     // Along axis b, slots 2b and 2b + 1: the neighbour (a place in this list, k_given, or k_none),
     // the weight phi_face - phi_neighbour, and a given neighbour's value.
-    std::vector<std::array<std::int32_t, 2 * D>> cand;
-    std::vector<std::array<Real, 2 * D>> weight, given_u;
+    ListOf<std::array<std::int32_t, 2 * D>> cand;
+    ListOf<std::array<Real, 2 * D>> weight, given_u;
     bool empty() const { return face.empty(); }
 };
 
