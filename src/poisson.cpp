@@ -267,6 +267,7 @@ template <int D> void PoissonSystem<D>::finish(const FaceField<D>& u_star, Real 
 // serial pass over the grid.
 template <int D> bool PoissonSystem<D>::one_connected_component() const {
     const GridShape<D>& g = grid_;
+    if (n_unknowns_ != g.n_cells()) return false;  // some cell is not an unknown
     const int nx = g.res[0];
     const Index rows = g.n_cells() / nx;
     bool all = true;
@@ -331,21 +332,25 @@ template <int D> void PoissonSystem<D>::find_null_spaces() {
         for (Index i = 0; i < n; ++i) component_[size_t(i)] = 0;
         return;
     }
-    // The passes below visit each row's span of unknowns only (span_, set before this), in the
-    // order of a pass over every cell: the same unions in the same order, without the air of a
-    // free surface (7/8 of the dam break's cells at 128^3). The scratch is filled in parallel.
+    // The passes below visit each row's span of unknowns only (span_, set before this), without
+    // the air of a free surface (7/8 of the dam break's cells at 128^3). The unions go in parallel,
+    // each thread over its slabs (along the slowest axis), and then the couplings between the
+    // threads' slabs: the components do not depend on the unions' order, nor do their roots, each
+    // component's smallest cell (a union makes the smaller root the parent), so the result is the
+    // one pass in cell order's (it took 10 ms of the dam break's 128^3 assembly, the other thread
+    // waiting). The numbering goes in cell order, as before.
     const int nx = g.res[0];
     const Index rows = n / nx;
-    auto for_each_unknown = [&](auto&& f) {  // f(i, coordinates), serially in cell order
-        for (Index row = 0; row < rows; ++row) {
+    const int slabs = g.res[D - 1];
+    const Index rows_per_slab = rows / slabs;
+    auto for_each_unknown = [&](Index row0, Index row1, auto&& f) {  // f(i, coordinates) in cell order
+        for_rows<D>(g.res, row0, row1, [&](Index row, IVec<D> c) {
             const auto [lo, hi] = span_[size_t(row)];
-            if (lo >= hi) continue;
-            IVec<D> c = GridShape<D>::unflat(g.res, row * nx);
             for (int x = lo; x < hi; ++x) {
                 c[0] = x;
-                if (unknown_[size_t(row * nx + x)]) f(row * nx + x, c);
+                if (unknown_[size_t(row * nx + x)]) f(row * nx + x, static_cast<const IVec<D>&>(c));
             }
-        }
+        });
     };
     std::vector<Index>& parent = uf_parent_;  // scratch kept between assemblies (page faults)
     if (parent.size() != size_t(n)) assign_large(parent, size_t(n), Index(0));
@@ -358,38 +363,82 @@ template <int D> void PoissonSystem<D>::find_null_spaces() {
         }
         return i;
     };
+    auto unite = [&](Index i, Index j) {
+        const Index ri = find(i), rj = find(j);
+        if (ri != rj) parent[size_t(std::max(ri, rj))] = std::min(ri, rj);
+    };
     std::array<Index, D> stride{};
     for (int a = 0; a < D; ++a) stride[size_t(a)] = a == 0 ? 1 : stride[size_t(a - 1)] * g.res[a - 1];
     std::vector<char>& tied = uf_tied_;  // the cell's diagonal exceeds its couplings
     assign_large(tied, size_t(n), char(0));
-    for_each_unknown([&](Index i, const IVec<D>& c) {
-        Real off = 0;
-        for (int a = 0; a < D; ++a) {
-            const Index st = stride[size_t(a)];
-            const Real k_up = up_[size_t(a)][size_t(i)];
-            off -= k_up;
-            if (c[a] > 0) {
-                const Real k_lo = up_[size_t(a)][size_t(i - st)];
-                off -= k_lo;
-                if (k_lo != 0) {
-                    const Index ri = find(i), rj = find(i - st);
-                    if (ri != rj) parent[size_t(std::max(ri, rj))] = std::min(ri, rj);
+    std::vector<int> first_slab;  // of each thread's share after the first
+#pragma omp parallel
+    {
+        const auto [k0, k1] = my_static_share(Index(slabs));
+        // Unions within the share only: its trees stay in its cells.
+        for_each_unknown(k0 * rows_per_slab, k1 * rows_per_slab, [&](Index i, const IVec<D>& c) {
+            Real off = 0;
+            for (int a = 0; a < D; ++a) {
+                const Index st = stride[size_t(a)];
+                const Real k_up = up_[size_t(a)][size_t(i)];
+                off -= k_up;
+                if (c[a] > 0) {
+                    const Real k_lo = up_[size_t(a)][size_t(i - st)];
+                    off -= k_lo;
+                    if (k_lo != 0 && (a < D - 1 || c[a] > k0)) unite(i, i - st);
                 }
             }
-        }
-        tied[size_t(i)] = diag_[size_t(i)] > off * (1 + 1e-12);
-    });
-    // A component is anchored when any of its cells is tied; roots are each component's smallest
-    // cell, so numbering the singular ones in cell order lists them as before.
+            tied[size_t(i)] = diag_[size_t(i)] > off * (1 + 1e-12);
+        });
+#pragma omp critical
+        if (k0 > 0 && k0 < k1) first_slab.push_back(int(k0));
+    }
+    for (const int k : first_slab)  // the couplings between the shares
+        for_each_unknown(k * rows_per_slab, (k + 1) * rows_per_slab, [&](Index i, const IVec<D>&) {
+            const Index st = stride[size_t(D - 1)];
+            if (up_[size_t(D - 1)][size_t(i - st)] != 0) unite(i, i - st);
+        });
+    // Every unknown's root, read in parallel (no thread writes the trees now), and the number of
+    // components.
+    std::vector<Index>& root = uf_root_;
+    if (root.size() != size_t(n)) assign_large(root, size_t(n), Index(0));
+    Index n_components = 0;
+#pragma omp parallel reduction(+ : n_components)
+    {
+        const auto [r0, r1] = my_static_share(rows);
+        for_each_unknown(r0, r1, [&](Index i, const IVec<D>&) {
+            Index r = i;
+            while (parent[size_t(r)] != r) r = parent[size_t(r)];
+            root[size_t(i)] = r;
+            n_components += r == i;
+        });
+    }
+    // A component is anchored when any of its cells is tied. Usually all are (a free surface's
+    // liquid touches its air), and there is nothing to number.
     std::vector<char>& anchored = uf_anchored_;
     assign_large(anchored, size_t(n), char(0));
-    for_each_unknown([&](Index i, const IVec<D>&) {
-        if (tied[size_t(i)]) anchored[size_t(find(i))] = 1;
-    });
+#pragma omp parallel
+    {
+        const auto [r0, r1] = my_static_share(rows);
+        for_each_unknown(r0, r1, [&](Index i, const IVec<D>&) {
+            if (!tied[size_t(i)]) return;
+#pragma omp atomic write
+            anchored[size_t(root[size_t(i)])] = 1;
+        });
+    }
+    Index n_anchored = 0;
+#pragma omp parallel reduction(+ : n_anchored)
+    {
+        const auto [r0, r1] = my_static_share(rows);
+        for_each_unknown(r0, r1, [&](Index i, const IVec<D>&) { n_anchored += root[size_t(i)] == i && anchored[size_t(i)]; });
+    }
+    if (n_anchored == n_components) return;
+    // Roots are each component's smallest cell, so numbering the singular ones in cell order
+    // lists them as before.
     std::vector<int>& slot = uf_slot_;
     assign_large(slot, size_t(n), -1);
-    for_each_unknown([&](Index i, const IVec<D>&) {
-        const Index r = find(i);
+    for_each_unknown(0, rows, [&](Index i, const IVec<D>&) {
+        const Index r = root[size_t(i)];
         if (anchored[size_t(r)]) return;
         if (slot[size_t(r)] < 0) {
             slot[size_t(r)] = int(singular_.size());

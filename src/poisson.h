@@ -83,7 +83,7 @@ private:
     std::vector<int> component_;                           // per cell: index into singular_, or -1
     std::vector<std::vector<Index>> singular_;             // cells of each pure-Neumann component
     // Scratch of finish() and find_null_spaces(), kept so that a step allocates nothing large.
-    std::vector<Index> uf_parent_;
+    std::vector<Index> uf_parent_, uf_root_;
     std::vector<char> uf_tied_, uf_anchored_;
     std::vector<int> uf_slot_;
     std::vector<Index> all_cells_;  // the storage of a one-component list 0 .. n - 1, between assemblies
