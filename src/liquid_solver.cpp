@@ -198,8 +198,7 @@ template <int D> void LiquidSolver<D>::advect(Real dt) {
     std::swap(phi_, phi_next_);
     if (params_.particles.enabled) {
         // Enright et al. 2002 §3: the particles move with the same velocity, then repair phi.
-        particles_.advect(u_, dt);
-        particles_.correct(phi_, use_air_particles());
+        particles_.advect_and_correct(u_, dt, phi_, use_air_particles());
     }
     if (params_.fluid.model == FluidModel::Kinematic) return;
     // Free surface: a face with no liquid cell beside it is overwritten by the extrapolation of

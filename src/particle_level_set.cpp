@@ -3,6 +3,7 @@
 
 #include "interpolate.h"
 #include "level_set.h"
+#include "ordered_sum.h"
 
 #include <algorithm>
 #include <cmath>
@@ -78,7 +79,7 @@ template <int D> void ParticleLevelSet<D>::seed(const CellField<D>& phi) {
         if (std::abs(phi[i]) < params_.band * g.h) add_particles(phi, g.coord(i), per_cell());
 }
 
-template <int D> void ParticleLevelSet<D>::advect(const FaceField<D>& u, Real dt) {
+template <int D> void ParticleLevelSet<D>::advect_block(const FaceField<D>& u, Real dt, Index p0, Index m) {
     const GridShape<D>& g = u.shape;
     const Vec<D> lo = g.origin.array() + 1e-9, hi = (g.origin + g.size()).array() - 1e-9;
     // clamp_to_domain with the bounds computed once, as whole-vector operations: a loop that
@@ -96,45 +97,70 @@ template <int D> void ParticleLevelSet<D>::advect(const FaceField<D>& u, Real dt
     // Shu-Osher TVD RK3 (Enright et al. advect particles at third order). A particle's three
     // stages depend on each other, so the particles go in blocks, stage by stage: the samples of a
     // block are independent and the processor overlaps their memory reads (docs/performance.md).
-    for_each_block([&](Index p0, Index m) {
-        Vec<D>* x = x_.data() + p0;
-        Vec<D> x1[k_block], x2[k_block], v[k_block];
-        sample_velocities(u, x, v, m);
-        for (Index k = 0; k < m; ++k) x1[k] = clamp(Vec<D>(x[k] + dt * v[k]));
-        sample_velocities(u, x1, v, m);
-        for (Index k = 0; k < m; ++k) x2[k] = clamp(Vec<D>(0.75 * x[k] + 0.25 * (x1[k] + dt * v[k])));
-        sample_velocities(u, x2, v, m);
-        for (Index k = 0; k < m; ++k) x[k] = clamp(Vec<D>(x[k] / 3 + 2.0 / 3 * (x2[k] + dt * v[k])));
+    Vec<D>* x = x_.data() + p0;
+    Vec<D> x1[k_block], x2[k_block], v[k_block];
+    sample_velocities(u, x, v, m);
+    for (Index k = 0; k < m; ++k) x1[k] = clamp(Vec<D>(x[k] + dt * v[k]));
+    sample_velocities(u, x1, v, m);
+    for (Index k = 0; k < m; ++k) x2[k] = clamp(Vec<D>(0.75 * x[k] + 0.25 * (x1[k] + dt * v[k])));
+    sample_velocities(u, x2, v, m);
+    for (Index k = 0; k < m; ++k) x[k] = clamp(Vec<D>(x[k] / 3 + 2.0 / 3 * (x2[k] + dt * v[k])));
+}
+
+template <int D> void ParticleLevelSet<D>::advect(const FaceField<D>& u, Real dt) {
+    for_each_block([&](Index p0, Index m) { advect_block(u, dt, p0, m); });
+}
+
+template <int D>
+void ParticleLevelSet<D>::test_escapes(const CellField<D>& phi, bool use_air, Index p0, Index m, std::vector<char>& out) const {
+    Vec<D> x[k_block];
+    std::fill_n(x, k_block, Vec<D>::Zero());  // the first n are set below; GCC cannot tell
+    Index which[k_block];
+    Index n = 0;
+    for (Index p = p0; p < p0 + m; ++p)
+        if (use_air || !(s_[size_t(p)] > 0)) { x[n] = x_[size_t(p)]; which[n++] = p; }  // tested particles only
+    Real phi_x[k_block];
+    sample_cells(phi, x, phi_x, n);
+    for (Index k = 0; k < n; ++k) {
+        const Index p = which[k];
+        out[size_t(p)] = !(s_[size_t(p)] * phi_x[k] >= -r_[size_t(p)]);  // not within its radius on its side
+    }
+}
+
+namespace {
+
+// The places of the set flags, in order (the rows of particles shared among the threads).
+std::vector<Index> flagged(const std::vector<char>& out) {
+    return ordered_lists<Index>(Index(out.size()), [&](Index p, std::vector<Index>& list) {
+        if (out[size_t(p)]) list.push_back(p);
     });
 }
+
+}  // namespace
 
 // The particles that have escaped (on the wrong side of phi by more than their radius), in
 // order. The test runs in parallel; it is the costly part, as few particles escape in a step.
 template <int D> std::vector<Index> ParticleLevelSet<D>::escaped(const CellField<D>& phi, bool use_air) const {
     std::vector<char> out(x_.size(), 0);
-    for_each_block([&](Index p0, Index m) {
-        Vec<D> x[k_block];
-        std::fill_n(x, k_block, Vec<D>::Zero());  // the first n are set below; GCC cannot tell
-        Index which[k_block];
-        Index n = 0;
-        for (Index p = p0; p < p0 + m; ++p)
-            if (use_air || !(s_[size_t(p)] > 0)) { x[n] = x_[size_t(p)]; which[n++] = p; }  // tested particles only
-        Real phi_x[k_block];
-        sample_cells(phi, x, phi_x, n);
-        for (Index k = 0; k < n; ++k) {
-            const Index p = which[k];
-            out[size_t(p)] = !(s_[size_t(p)] * phi_x[k] >= -r_[size_t(p)]);  // not within its radius on its side
-        }
-    });
-    std::vector<Index> list;
-    for (size_t p = 0; p < out.size(); ++p)
-        if (out[p]) list.push_back(Index(p));
-    return list;
+    for_each_block([&](Index p0, Index m) { test_escapes(phi, use_air, p0, m, out); });
+    return flagged(out);
 }
 
-template <int D> Index ParticleLevelSet<D>::correct(CellField<D>& phi, bool use_air) {
+// Each block is tested right after its move, while its particles are in the cache: at 128^3 the
+// dam break's 2.3M particles were read again for the test (docs/performance.md).
+template <int D> Index ParticleLevelSet<D>::advect_and_correct(const FaceField<D>& u, Real dt, CellField<D>& phi, bool use_air) {
+    std::vector<char> out(x_.size(), 0);
+    for_each_block([&](Index p0, Index m) {
+        advect_block(u, dt, p0, m);
+        test_escapes(phi, use_air, p0, m, out);
+    });
+    return repair(phi, flagged(out));
+}
+
+template <int D> Index ParticleLevelSet<D>::correct(CellField<D>& phi, bool use_air) { return repair(phi, escaped(phi, use_air)); }
+
+template <int D> Index ParticleLevelSet<D>::repair(CellField<D>& phi, const std::vector<Index>& esc) const {
     const GridShape<D>& g = phi.shape;
-    const std::vector<Index> esc = escaped(phi, use_air);
     if (esc.empty()) return 0;
     // The cells of the interpolation stencil around each escaped particle take its sphere,
     // s (r - |x - x_p|): the air's particles raise phi+ (max), the liquid's lower phi- (min), and

@@ -21,6 +21,9 @@ public:
     void seed(const CellField<D>& phi);
     // Carries the particles through the MAC velocity over dt (third-order TVD Runge-Kutta).
     void advect(const FaceField<D>& u, Real dt);
+    // advect, then correct(phi, use_air), with the escape test of each block of particles done
+    // as soon as it has moved: the same result as the two calls, one pass over the particles.
+    Index advect_and_correct(const FaceField<D>& u, Real dt, CellField<D>& phi, bool use_air = true);
     // Error correction (§3.2): escaped particles rebuild phi near them by the union of their
     // spheres, on each side; the two corrected fields merge by the smaller magnitude.
     // Returns the number of escaped particles used.
@@ -49,6 +52,12 @@ private:
     template <class F> void for_each_block(F&& f) const;
     // Indices of the particles outside their side of phi by more than their radius (§3.2).
     std::vector<Index> escaped(const CellField<D>& phi, bool use_air) const;
+    // The escape test of the particles [p0, p0 + m) into out (one flag a particle).
+    void test_escapes(const CellField<D>& phi, bool use_air, Index p0, Index m, std::vector<char>& out) const;
+    // The advection of the particles [p0, p0 + m) (advect's RK3).
+    void advect_block(const FaceField<D>& u, Real dt, Index p0, Index m);
+    // correct's repair of phi by the escaped particles esc.
+    Index repair(CellField<D>& phi, const std::vector<Index>& esc) const;
     // Adds n particles to cell c of phi's grid.
     void add_particles(const CellField<D>& phi, const IVec<D>& c, int n);
 

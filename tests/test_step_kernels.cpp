@@ -372,6 +372,31 @@ TEST_CASE_TEMPLATE("particles: advection, escapes, radii and reseeding give the 
     CHECK(runs[0].escaped > 0);  // the correction did run
 }
 
+TEST_CASE_TEMPLATE("particles: advect_and_correct gives the bits of advect then correct, the air's particles used or not", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
+    constexpr int D = DimT::value;
+    const GridShape<D> g = test::unit_grid<D>(D == 2 ? 64 : 24);
+    CellField<D> phi0 = column_and_drop(g);
+    reinitialize(phi0, 2, false);
+    const FaceField<D> u = test::swirl<D>(g);
+    for (const bool use_air : {true, false}) {
+        ParticleLevelSet<D> apart{ParticleLevelSetParams{}}, fused{ParticleLevelSetParams{}};
+        apart.seed(phi0);
+        fused.seed(phi0);
+        CellField<D> phi_apart = phi0, phi_fused = phi0;
+        Index esc_apart = 0, esc_fused = 0;
+        for (int step = 0; step < 4; ++step) {  // phi stays, so particles escape (up to a cell a step)
+            apart.advect(u, 0.02);
+            esc_apart += apart.correct(phi_apart, use_air);
+            esc_fused += fused.advect_and_correct(u, 0.02, phi_fused, use_air);
+        }
+        INFO("D=" << D << ", use_air " << use_air);
+        CHECK(esc_apart > 0);
+        CHECK(esc_fused == esc_apart);
+        CHECK(fused.positions() == apart.positions());
+        CHECK(phi_fused.data == phi_apart.data);
+    }
+}
+
 TEST_CASE_TEMPLATE("the particle correction gives the two-grid union's bits: phi+ and phi- from every escaped sphere, the smaller kept", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
     constexpr int D = DimT::value;
     const GridShape<D> g = test::unit_grid<D>(D == 2 ? 64 : 24);
