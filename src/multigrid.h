@@ -17,7 +17,9 @@
 //
 // The hierarchy is stored in float (its result only preconditions; CG runs in double) and is
 // reused across solves: set-up re-coarsens the coefficients into the same storage while the
-// grid stays the same.
+// levels' boxes stay the same. Each level holds a box of its grid, the finest the unknowns'
+// bounding box (place_levels), so that a free surface's rows are the liquid's, next to each other
+// in memory.
 #pragma once
 #include "pcg.h"
 
