@@ -21,6 +21,7 @@ add_library(aquaform_core STATIC
   volume_match.cpp
   liquid_solver.cpp
   simplex_mesh.cpp
+  multigrid_levels.cpp
   multigrid_smooth.cpp
   smooth_kernels.cpp
   warm_start.cpp

@@ -28,15 +28,7 @@ template <int D> inline Real phi_at_face(const CellField<D>& phi, int a, const I
     return 0.5 * (phi[has_lo ? lo : hi] + phi[has_hi ? hi : lo]);
 }
 
-// The faces of one axis to fill (not given, phi below the band), in rows along x of the box
-// that holds them: row r (flat over the box's other axes) has the faces start[r] .. start[r+1],
-// ascending in x. phi does not change during the sweeps, and neither do the given faces, so each
-// face keeps, along each axis b, the neighbours its update can take (nearer the liquid, and given
-// or to be filled: the others are never known), the preferred first, with their weights; a given
-// one with its value, one to fill by its place in this list (32 bits: a list of 2^31 faces would
-// need hundreds of GB). A sweep reads only these lists and the known flags and values of the
-// faces to fill, kept in list order, not the whole grid's: at 128^3 it was bound by those reads.
-// An allocator whose resize leaves new elements of a trivial type uninitialized: the lists below
+// An allocator whose resize leaves new elements of a trivial type uninitialized: FillRows' lists
 // are written whole, in parallel, right after their resize, and value-initializing them first
 // was a serial pass over about 25 MB an axis at 128^3 (docs/performance.md).
 template <class T> struct UninitializedAllocator : std::allocator<T> {
@@ -48,6 +40,14 @@ template <class T> struct UninitializedAllocator : std::allocator<T> {
 };
 template <class T> using ListOf = std::vector<T, UninitializedAllocator<T>>;
 
+// The faces of one axis to fill (not given, phi below the band), in rows along x of the box
+// that holds them: row r (flat over the box's other axes) has the faces start[r] .. start[r+1],
+// ascending in x. phi does not change during the sweeps, and neither do the given faces, so each
+// face keeps, along each axis b, the neighbours its update can take (nearer the liquid, and given
+// or to be filled: the others are never known), the preferred first, with their weights; a given
+// one with its value, one to fill by its place in this list (32 bits: a list of 2^31 faces would
+// need hundreds of GB). A sweep reads only these lists and the known flags and values of the
+// faces to fill, kept in list order, not the whole grid's: at 128^3 it was bound by those reads.
 template <int D> struct FillRows {
     static constexpr std::int32_t k_none = -1, k_given = -2;
     IVec<D> lo, box;

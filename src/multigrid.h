@@ -73,6 +73,8 @@ private:
         std::vector<std::pair<int, int>> span; // per row (along x): the range that holds its active cells
         std::vector<std::pair<int, int>> written; // per row: where the last set-up wrote the coefficients (none: empty)
         std::vector<int> bands;                // thread t's slabs: [bands[t], bands[t + 1]) (find_bands)
+        std::vector<Index> grid_start;         // finest level: per row, the grid's flat index of its first
+                                               // cell (-1 past the grid's far side; place_levels)
         mutable std::vector<float> x, b, r;
     };
 

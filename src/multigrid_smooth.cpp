@@ -104,7 +104,8 @@ template <int D> void MultigridPreconditioner<D>::smooth(const Level& L, int col
 // One half-sweep over slab k: the rows whose coordinate along the slowest axis is k (a row in 2D,
 // a plane of rows in 3D).
 //
-// A 3D slab with both neighbour slabs, in a level odd along x and y (the finest, finest_box), is
+// A 3D slab with both neighbour slabs, in a level odd along x and y (every level's box is;
+// place_levels), is
 // one run of every other cell from its first active row's span to its last's: a cell's colour is
 // then the parity of its flat index, and the cells between the rows' spans are inactive (x stays
 // 0: b and the inverse diagonal are 0 there) or outside the level's grid, whose couplings with
@@ -121,7 +122,7 @@ template <int D> void MultigridPreconditioner<D>::smooth_slab(const Level& L, in
             while (r1 > r0 && L.span[size_t(r1 - 1)].first >= L.span[size_t(r1 - 1)].second) --r1;
             if (r0 == r1) return;
             const int nx = L.res[0];
-            const Index base = Index(k) * L.stride[2];  // odd, as the slabs' sizes are
+            const Index base = Index(k) * L.stride[2];  // the slab's first cell; a slab's size is odd
             const int lo = int((r0 - Index(k) * rows) * nx + L.span[size_t(r0)].first);
             const int hi = int((r1 - 1 - Index(k) * rows) * nx + L.span[size_t(r1 - 1)].second);
             const int first = lo + ((lo + int(base & 1) + color) & 1);  // flat index parity = colour
