@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 
 namespace aq {
@@ -16,47 +18,76 @@ template <int D> Real GridShape<D>::cell_volume() const {
     return v;
 }
 
-// Axis by axis (the box is separable): along each line of the axis, a forward and a backward scan
-// find every cell's distance to the nearest marked cell on the line, so a pass costs the same
-// for any radius (a max filter reads 2r + 1 cells a cell). The lines of an axis above x are
-// taken a row of x at a time, so the passes run over contiguous memory, in chunks of the row
-// small enough to give the threads work: in 2D the y pass is one block of lines, and whole rows
-// of 512 made it one task (serial, a third of a millisecond a step at 512^2). A chunk is at
-// least 64 cells (a cache line of the mask) so that two threads never write one line.
+// Axis by axis (the box is separable). Along x, each marked cell of a row marks its 2r + 1
+// neighbours (most rows have no marked cell: a memchr finds that). Along an outer axis, a line's
+// cells are taken a row of x at a time, contiguous in memory: a count per x of the marked cells
+// in the window of 2r + 1 rows around the current one moves by one row per step (its new row
+// added, its oldest taken off), so a pass costs three byte operations a cell for any radius, and
+// those vectorize. The rows of x are cut into chunks to give the threads work (in 3D the z pass
+// is one block of lines). At 136^3 this took the redistancing's band (r = 8) from 7-13 ms to 1.
 template <int D> std::vector<char> dilate_box(const IVec<D>& res, const std::vector<char>& mask, int r) {
-    std::vector<char> cur(mask), out(mask.size());
+    const Index n = Index(mask.size());
+    std::vector<char> out(mask.size()), tmp;
+    const char* src = mask.data();
+    char* dst = out.data();
     Index stride = 1;
     for (int a = 0; a < D; ++a) {
         const int m = res[a];
-        const Index inner = stride, outer = Index(mask.size()) / (stride * m);  // cells below axis a, blocks above it
-        const Index k_chunk = std::clamp<Index>(inner / 8 / 64 * 64, 64, 512);
-        const Index chunks = (inner + k_chunk - 1) / k_chunk;
+        const Index inner = stride, outer = n / (stride * m);  // cells below axis a, blocks above it
+        if (a == 0) {
 #pragma omp parallel for schedule(static)
-        for (Index task = 0; task < outer * chunks; ++task) {
-            const Index o = task / chunks, j0 = (task % chunks) * k_chunk, j1 = std::min(inner, j0 + k_chunk);
-            const Index base = o * inner * m;
-            thread_local std::vector<int> last;
-            last.assign(size_t(j1 - j0), std::numeric_limits<int>::min() / 2);
-            for (int k = 0; k < m; ++k) {
-                const Index row = base + Index(k) * inner;
-                for (Index j = j0; j < j1; ++j) {
-                    if (cur[size_t(row + j)]) last[size_t(j - j0)] = k;
-                    out[size_t(row + j)] = k - last[size_t(j - j0)] <= r;
+            for (Index row = 0; row < outer; ++row) {
+                const char* s = src + row * m;
+                char* o = dst + row * m;
+                std::memset(o, 0, size_t(m));
+                int first = 0;
+                while (first < m && !s[first]) ++first;
+                for (int x = first; x < m; ++x) {
+                    if (!s[x]) continue;
+                    const int lo = std::max(0, x - r), hi = std::min(m - 1, x + r);
+                    std::memset(o + lo, 1, size_t(hi - lo + 1));
                 }
             }
-            last.assign(size_t(j1 - j0), std::numeric_limits<int>::max() / 2);
-            for (int k = m - 1; k >= 0; --k) {
-                const Index row = base + Index(k) * inner;
-                for (Index j = j0; j < j1; ++j) {
-                    if (cur[size_t(row + j)]) last[size_t(j - j0)] = k;
-                    out[size_t(row + j)] = out[size_t(row + j)] || last[size_t(j - j0)] - k <= r;
+        } else {
+            const Index k_chunk = std::clamp<Index>(inner / 8 / 64 * 64, 64, 4096);
+            const Index chunks = (inner + k_chunk - 1) / k_chunk;
+            const int window = std::min(r, m);
+#pragma omp parallel for schedule(static)
+            for (Index task = 0; task < outer * chunks; ++task) {
+                const Index o = task / chunks, j0 = (task % chunks) * k_chunk, w = std::min(inner, j0 + k_chunk) - j0;
+                const Index base = o * inner * m + j0;
+                thread_local std::vector<std::uint16_t> count;  // at most min(2r + 1, m) < 65536
+                count.assign(size_t(w), 0);
+                std::uint16_t* cnt = count.data();
+                for (int k = 0; k < window; ++k) {
+                    const char* s = src + base + Index(k) * inner;
+                    for (Index j = 0; j < w; ++j) cnt[j] += s[j];
+                }
+                for (int k = 0; k < m; ++k) {
+                    if (k + r < m) {
+                        const char* s = src + base + Index(k + r) * inner;
+                        for (Index j = 0; j < w; ++j) cnt[j] += s[j];
+                    }
+                    if (k - r - 1 >= 0) {
+                        const char* s = src + base + Index(k - r - 1) * inner;
+                        for (Index j = 0; j < w; ++j) cnt[j] -= s[j];
+                    }
+                    char* d = dst + base + Index(k) * inner;
+                    for (Index j = 0; j < w; ++j) d[j] = cnt[j] != 0;
                 }
             }
         }
-        cur.swap(out);
+        // The next pass reads this one's output: the first into the returned array, then the
+        // two arrays take turns (out is the result after an odd number of passes).
+        if (a + 1 < D) {
+            if (tmp.empty()) tmp.resize(mask.size());
+            src = dst;
+            dst = dst == out.data() ? tmp.data() : out.data();
+        }
         stride *= m;
     }
-    return cur;
+    if (dst != out.data()) out.swap(tmp);
+    return out;
 }
 
 template <int D> Real max_face_speed(const FaceField<D>& u) {

@@ -1,6 +1,7 @@
 // Level-set geometry (see level_set.h).
 #include "level_set.h"
 
+#include "big_array.h"
 #include "interpolate.h"
 #include "ordered_sum.h"
 #include "row_spans.h"
@@ -155,9 +156,16 @@ template <int D> Real eikonal_update(Real m[D], Real h) {
 //
 // span[row] (rows numbered by flat index / nx) holds the x range outside which every cell of the
 // row is fixed; the sweep visits only the blocks' union of those ranges (the narrow band).
+//
+// changed[row] is the number of the last sweep (of the call's 2^D n_rounds, counted from 0) in
+// which a cell of the row got smaller, -1 before the first. A block whose rows and their
+// neighbours along the outer axes have not changed since the previous sweep is skipped: each of
+// its cells would read the very values of its last update, whose minimum it already holds, so
+// the visit could not change it (the "locking" of Bak, McLaughlin and Renzi 2010). The skip is
+// exact, and most of the second round's blocks, which only confirm the first's, are skipped.
 template <int D>
 void sweep_distance(std::vector<Real>& d, const std::vector<char>& fixed, const std::vector<std::pair<int, int>>& span,
-                    const IVec<D>& res, int dirs, Real h, Real big) {
+                    const IVec<D>& res, int dirs, int sweep, std::vector<int>& changed, Real h, Real big) {
     constexpr int k_skew = 4;
     Index stride[D];
     for (int a = 0; a < D; ++a) stride[a] = a == 0 ? 1 : stride[a - 1] * res[a - 1];
@@ -169,7 +177,7 @@ void sweep_distance(std::vector<Real>& d, const std::vector<char>& fixed, const 
     // the cell has a neighbour below and above along each outer axis).
     auto update = [&](int x, Index base, int y, const bool* has_lo, const bool* has_hi) {
         const Index i = base + x;
-        if (fx[i]) return;
+        if (fx[i]) return false;
         Real m[D];
         Real best = big;
         if (x > 0) best = std::min(best, dd[i - 1]);
@@ -188,7 +196,11 @@ void sweep_distance(std::vector<Real>& d, const std::vector<char>& fixed, const 
             m[a] = best;
             any = any || best < big;
         }
-        if (any) dd[i] = std::min(dd[i], eikonal_update<D>(m, h));
+        if (!any) return false;
+        const Real u = eikonal_update<D>(m, h);
+        if (!(u < dd[i])) return false;
+        dd[i] = u;
+        return true;
     };
     // The planes (the outer axes, 2 and up) in the sweep's order, and the blocks of k_skew rows
     // in each. In 3D the planes are pipelined over the threads: a group of k_sync blocks of
@@ -211,11 +223,25 @@ void sweep_distance(std::vector<Real>& d, const std::vector<char>& fixed, const 
             has_hi[a] = ca < res[a] - 1;
         }
     };
+    // Whether a row (its index, y, and the plane's neighbours) may change in this sweep.
+    auto stale = [&](Index row, int y, const bool* has_lo, const bool* has_hi) {
+        const int since = sweep - 1;
+        if (changed[size_t(row)] >= since) return true;
+        if (y > 0 && changed[size_t(row - 1)] >= since) return true;
+        if (y < ny - 1 && changed[size_t(row + 1)] >= since) return true;
+        for (int a = 2; a < D; ++a) {
+            const Index rs = stride[a] / nx;
+            if (has_lo[a] && changed[size_t(row - rs)] >= since) return true;
+            if (has_hi[a] && changed[size_t(row + rs)] >= since) return true;
+        }
+        return false;
+    };
     auto do_block = [&](Index plane_base, int b, const bool* has_lo, const bool* has_hi) {
         const int r0 = b * k_skew, n_rows = std::min(k_skew, ny - r0);
         int ys[k_skew];
         Index bases[k_skew];
         int k0 = nx, k1 = 0;  // the rows' spans, in sweep order (k runs along the sweep)
+        bool any_stale = false;
         for (int r = 0; r < n_rows; ++r) {
             ys[r] = y_down ? ny - 1 - (r0 + r) : r0 + r;
             bases[r] = plane_base + ys[r] * stride[1];
@@ -223,14 +249,18 @@ void sweep_distance(std::vector<Real>& d, const std::vector<char>& fixed, const 
             if (lo >= hi) continue;
             k0 = std::min(k0, x_down ? nx - hi : lo);
             k1 = std::max(k1, x_down ? nx - lo : hi);
+            any_stale = any_stale || stale(bases[r] / nx, ys[r], has_lo, has_hi);
         }
-        if (k0 >= k1) return;
+        if (k0 >= k1 || !any_stale) return;
+        bool row_changed[k_skew] = {};
         for (int t = k0; t < k1 + n_rows - 1; ++t)
             for (int r = 0; r < n_rows; ++r) {
                 const int k = t - r;  // row r is r cells behind row 0
                 if (k < k0 || k >= k1) continue;
-                update(x_down ? nx - 1 - k : k, bases[r], ys[r], has_lo, has_hi);
+                if (update(x_down ? nx - 1 - k : k, bases[r], ys[r], has_lo, has_hi)) row_changed[r] = true;
             }
+        for (int r = 0; r < n_rows; ++r)
+            if (row_changed[r]) changed[size_t(bases[r] / nx)] = sweep;
     };
     std::vector<std::atomic<int>> blocks_done(static_cast<size_t>(n_planes));
     for (auto& n : blocks_done) n.store(0, std::memory_order_relaxed);
@@ -265,12 +295,34 @@ template <int D> void reinitialize_in_box(CellField<D>& phi, int n_rounds, bool 
     const GridShape<D>& g = phi.shape;
     const Index n = g.n_cells();
     const Real big = std::numeric_limits<Real>::max() / 4;
-    std::vector<Real> d(size_t(n), big);
+    std::vector<Real> d;
+    assign_large(d, size_t(n), big);
     std::vector<char> fixed(size_t(n), 0);
-    for_each_cell(g, [&](const IVec<D>& c, Index i) {
-        const Real di = interface_distance(phi, c);
-        if (di >= 0) { d[size_t(i)] = di; fixed[size_t(i)] = 1; }
-    });
+    // The cells next to a sign change get interface_distance; the test for one comes first, row
+    // by row with flat offsets, since at 136^3 nearly all cells have none.
+    const int nx = g.res[0];
+#pragma omp parallel for schedule(static)
+    for (Index row = 0; row < n / nx; ++row) {
+        IVec<D> c = g.coord(row * nx);
+        Index off[2 * (D - 1)];  // the neighbour rows along the outer axes
+        int n_off = 0;
+        for (int a = 1; a < D; ++a) {
+            const Index sa = GridShape<D>::stride(g.res, a);
+            if (c[a] > 0) off[n_off++] = -sa;
+            if (c[a] < g.res[a] - 1) off[n_off++] = sa;
+        }
+        const Real* p = phi.data.data() + row * nx;
+        for (int x = 0; x < nx; ++x) {
+            const bool neg = p[x] < 0;
+            bool next_to = p[x] == 0 || (x > 0 && (p[x - 1] < 0) != neg) || (x < nx - 1 && (p[x + 1] < 0) != neg);
+            for (int k = 0; k < n_off && !next_to; ++k) next_to = (p[x + off[k]] < 0) != neg;
+            if (!next_to) continue;
+            c[0] = x;
+            const Real di = interface_distance(phi, c);
+            const Index i = row * nx + x;
+            if (di >= 0) { d[size_t(i)] = di; fixed[size_t(i)] = 1; }
+        }
+    }
     // The narrow band (reinitialize): the cells within narrow_band cells (box distance) of a cell
     // next to the interface, which holds every cell nearer than that and all the cells nearer
     // the interface than it, so the sweeps find the same distances there. (Choosing it by
@@ -312,10 +364,11 @@ template <int D> void reinitialize_in_box(CellField<D>& phi, int n_rounds, bool 
             if (!band_far[size_t(i)]) fixed[size_t(i)] = 1;
     }
     // Each row's range of cells to sweep (all of it without a band).
-    const int nx = g.res[0];
     const std::vector<std::pair<int, int>> span = row_ranges(n, nx, [&](Index i) { return !fixed[size_t(i)]; });
-    for (int round = 0; round < n_rounds; ++round)
-        for (int dirs = 0; dirs < DimTraits<D>::n_corners; ++dirs) sweep_distance<D>(d, fixed, span, g.res, dirs, g.h, big);
+    std::vector<int> changed(span.size(), -1);
+    for (int round = 0, sweep = 0; round < n_rounds; ++round)
+        for (int dirs = 0; dirs < DimTraits<D>::n_corners; ++dirs, ++sweep)
+            sweep_distance<D>(d, fixed, span, g.res, dirs, sweep, changed, g.h, big);
     for_each_cell(g, [&](const IVec<D>&, Index i) {
         const Real di = std::min(d[size_t(i)], far);
         phi[i] = phi[i] < 0 ? -di : di;
