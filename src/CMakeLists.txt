@@ -5,7 +5,7 @@ add_library(aquaform_core STATIC
   grid.cpp
   shapes.cpp
   interpolate.cpp
-  sample_avx2.cpp
+  sample_simd.cpp
   level_set.cpp
   overlap.cpp
   advect.cpp
@@ -27,10 +27,10 @@ add_library(aquaform_core STATIC
   warm_start.cpp
 )
 target_include_directories(aquaform_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# The AVX2 samplers must give the scalar samplers' bits (src/sample_avx2.h). GCC contracts a
+# The SIMD samplers must give the scalar samplers' bits (src/sample_simd.h). GCC contracts a
 # multiply and an add into one FMA whenever the target has it (-march=native, -mfma), in the
 # intrinsics too, and differently in the two paths; keep every product and sum rounded apart.
-set_source_files_properties(interpolate.cpp sample_avx2.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+set_source_files_properties(interpolate.cpp sample_simd.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_link_libraries(aquaform_core PUBLIC Eigen3::Eigen PRIVATE aq_warnings)
 if(AQ_OPENMP)
   target_link_libraries(aquaform_core PUBLIC OpenMP::OpenMP_CXX)

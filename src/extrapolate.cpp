@@ -227,7 +227,7 @@ void extrapolate_faces(FaceField<D>& u, const CellField<D>& phi, std::array<std:
         bool changed = true;  // by the last sweep: a face's value, or a face became known
         // Upwinding: along each axis the known neighbour of smaller phi, if nearer the liquid
         // than the face, weighted by how much nearer: the first known of its candidates.
-        auto update = [&](Index k) {
+        auto update = [&](Index k) -> bool {
             const std::array<std::int32_t, 2 * D>& cand = fill.cand[size_t(k)];
             Real sum_w = 0, sum_wu = 0;
             for (int b = 0; b < D; ++b)
@@ -241,24 +241,43 @@ void extrapolate_faces(FaceField<D>& u, const CellField<D>& phi, std::array<std:
                     sum_wu += w * (j >= 0 ? value[size_t(j)] : fill.given_u[size_t(k)][slot]);
                     break;
                 }
-            if (sum_w > 0) {
-                const Real v = sum_wu / sum_w;
-                changed = changed || !known[size_t(k)] || !same_bits(value[size_t(k)], v);
-                value[size_t(k)] = v;
-                known[size_t(k)] = 1;
-            }
+            if (!(sum_w > 0)) return false;
+            const Real v = sum_wu / sum_w;
+            const bool change = !known[size_t(k)] || !same_bits(value[size_t(k)], v);
+            value[size_t(k)] = v;
+            known[size_t(k)] = 1;
+            return change;
         };
         IVec<D> row_grid = fill.box;  // the box with its x axis collapsed
         row_grid[0] = 1;
+        const Index n_rows = GridShape<D>::count(row_grid);
         // A sweep that changed nothing left a fixed point of every face's update: the sweeps still
         // to come would rewrite each face with its own bits, so they are skipped (the same result).
-        for (int round = 0; round < n_rounds && changed; ++round) {
-            for (int dirs = 0; dirs < DimTraits<D>::n_corners && changed; ++dirs) {
+        // Row by row the same holds (the distance's sweeps do it too, level_set.cpp): a face's
+        // candidates lie in its row and the rows next to it along the outer axes, so a row none of
+        // whose faces, nor those rows', changed since the previous sweep is skipped.
+        // row_changed[r] is the last sweep in which a face of row r changed, -1 before the first.
+        std::vector<int> row_changed(size_t(n_rows), -1);
+        Index row_stride[D];
+        for (int b = 0; b < D; ++b) row_stride[b] = GridShape<D>::stride(row_grid, b);
+        for (int round = 0, sweep = 0; round < n_rounds && changed; ++round) {
+            for (int dirs = 0; dirs < DimTraits<D>::n_corners && changed; ++dirs, ++sweep) {
                 changed = false;
                 const bool x_down = dirs & 1;
-                for_each_point_swept<D>(row_grid, dirs & ~1, [&](const IVec<D>&, Index r) {
+                for_each_point_swept<D>(row_grid, dirs & ~1, [&](const IVec<D>& rc, Index r) {
                     const Index k0 = fill.start[size_t(r)], k1 = fill.start[size_t(r) + 1];
-                    for (Index t = 0; t < k1 - k0; ++t) update(x_down ? k1 - 1 - t : k0 + t);
+                    if (k0 == k1) return;
+                    bool stale = row_changed[size_t(r)] >= sweep - 1;
+                    for (int b = 1; b < D && !stale; ++b) {
+                        if (rc[b] > 0 && row_changed[size_t(r - row_stride[b])] >= sweep - 1) stale = true;
+                        if (rc[b] < row_grid[b] - 1 && row_changed[size_t(r + row_stride[b])] >= sweep - 1) stale = true;
+                    }
+                    if (!stale) return;
+                    bool row_change = false;
+                    for (Index t = 0; t < k1 - k0; ++t) row_change = update(x_down ? k1 - 1 - t : k0 + t) || row_change;
+                    if (!row_change) return;
+                    row_changed[size_t(r)] = sweep;
+                    changed = true;
                 });
             }
         }

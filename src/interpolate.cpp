@@ -1,7 +1,7 @@
 // Linear, clamped-cubic and smooth Hermite sampling (see interpolate.h).
 #include "interpolate.h"
 
-#include "sample_avx2.h"
+#include "sample_simd.h"
 
 #include <algorithm>
 #include <cmath>
@@ -299,13 +299,10 @@ template <int D> Vec<D> sample_velocity(const FaceField<D>& u, const Vec<D>& x) 
 
 namespace {
 
-// out[k] = linear_at(data, res, g[k]), four at a time where the processor can (the same bits).
+// out[k] = linear_at(data, res, g[k]), eight or four at a time where the processor can (the same
+// bits).
 template <int D> void linear_batch(const std::vector<Real>& data, const IVec<D>& res, const Vec<D>* g, Real* out, Index n) {
-    Index k = 0;
-    if (linear_avx2_usable(Index(data.size()))) {
-        k = n - n % 4;
-        linear_avx2<D>(data.data(), res, g, out, k);
-    }
+    Index k = linear_simd<D>(data.data(), Index(data.size()), res, g, out, n);
     for (; k < n; ++k) out[k] = sample_linear<D>(data, res, g[k]);
 }
 
@@ -332,11 +329,7 @@ template <int D> void sample_faces(const FaceField<D>& u, int axis, const Vec<D>
 }
 
 template <int D> void sample_velocities(const FaceField<D>& u, const Vec<D>* x, Vec<D>* v, Index n) {
-    Index k = 0;
-    if (velocities_avx2_usable(u)) {  // four at a time where the processor can (the same bits)
-        k = n - n % 4;
-        velocities_avx2(u, x, v, k);
-    }
+    Index k = velocities_simd(u, x, v, n);  // eight or four at a time where the processor can (the same bits)
     for (; k < n; ++k) v[k] = velocity_at(u, x[k]);
 }
 

@@ -35,7 +35,7 @@ template <int D> Vec<D> sample_velocity(const FaceField<D>& u, const Vec<D>& x);
 // memory reads the processor overlaps (the particles' stages, docs/performance.md).
 template <int D> void sample_velocities(const FaceField<D>& u, const Vec<D>* x, Vec<D>* v, Index n);
 // out[k] = sample(f, x[k]) and out[k] = sample_face(u, axis, x[k]) for k < n, the same bits, in
-// batches (src/sample_avx2.h).
+// batches (src/sample_simd.h).
 template <int D> void sample_cells(const CellField<D>& f, const Vec<D>* x, Real* out, Index n);
 template <int D> void sample_faces(const FaceField<D>& u, int axis, const Vec<D>* x, Real* out, Index n);
 

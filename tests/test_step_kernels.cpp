@@ -12,6 +12,7 @@
 #include "ordered_sum.h"
 #include "overlap.h"
 #include "particle_level_set.h"
+#include "sample_simd.h"
 #include "shapes.h"
 #include "test_helpers.h"
 
@@ -158,8 +159,9 @@ TEST_CASE_TEMPLATE("sample_velocity is sample_face along each axis, up to round-
     }
 }
 
-// The batched samplers take four points at a time with AVX2 where the processor has it; they
-// must give the scalar samplers' bits, for points inside, outside, on the sides and non-finite.
+// The batched samplers take eight points at a time with AVX-512 and four with AVX2 where the
+// processor has them; they must give the scalar samplers' bits, for points inside, outside, on
+// the sides and non-finite.
 TEST_CASE_TEMPLATE("sample_velocities, sample_cells and sample_faces give the scalar samplers' bits, non-finite points too", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
     constexpr int D = DimT::value;
     const Real inf = std::numeric_limits<Real>::infinity(), nan = std::numeric_limits<Real>::quiet_NaN();
@@ -183,7 +185,21 @@ TEST_CASE_TEMPLATE("sample_velocities, sample_cells and sample_faces give the sc
             for (int a = 0; a < D; ++a) differ += !same(v[k][a], w[a]);
         }
         CHECK(differ == 0);
-        for (Index n = 1; n < 8; ++n) {  // every tail length after the groups of four
+        // Each SIMD width on its own (the batch takes the widest the processor has): the points it
+        // samples must have the scalar bits too. Where the processor lacks a width it samples none.
+        for (const int lanes : {4, 8}) {
+            std::vector<Vec<D>> vw(x.size());
+            const Index done = velocities_simd(u, x.data(), vw.data(), Index(x.size()), lanes);
+            CHECK(done % 4 == 0);
+            int differ_width = 0;
+            for (Index k = 0; k < done; ++k) {
+                const Vec<D> w = sample_velocity(u, x[size_t(k)]);
+                for (int a = 0; a < D; ++a) differ_width += !same(vw[size_t(k)][a], w[a]);
+            }
+            MESSAGE("D=" << D << ": " << done << " points sampled " << lanes << " at a time");
+            CHECK(differ_width == 0);
+        }
+        for (Index n = 1; n < 16; ++n) {  // every tail length after the groups of eight and four
             sample_velocities(u, x.data() + 100, v.data(), n);
             int differ_tail = 0;
             for (Index k = 0; k < n; ++k) {
@@ -198,6 +214,14 @@ TEST_CASE_TEMPLATE("sample_velocities, sample_cells and sample_faces give the sc
         int differ_cells = 0;
         for (size_t k = 0; k < x.size(); ++k) differ_cells += !same(s[k], sample(phi, x[k]));
         CHECK(differ_cells == 0);
+        for (const int lanes : {4, 8}) {
+            std::vector<Vec<D>> gx(x.size());
+            for (size_t k = 0; k < x.size(); ++k) gx[k] = cell_coords(g, x[k]);
+            const Index done = linear_simd<D>(phi.data.data(), Index(phi.data.size()), g.res, gx.data(), s.data(), Index(x.size()), lanes);
+            int differ_width = 0;
+            for (Index k = 0; k < done; ++k) differ_width += !same(s[size_t(k)], sample(phi, x[size_t(k)]));
+            CHECK(differ_width == 0);
+        }
         for (int a = 0; a < D; ++a) {
             sample_faces(u, a, x.data(), s.data(), Index(x.size()));
             int differ_faces = 0;
