@@ -57,16 +57,71 @@ template <int D> void octant_signs(const CellField<D>& phi, const IVec<D>& c, in
     }
 }
 
-// The samples of the octants of sign 0 (octant_signs) are interpolated, the others take their
-// octant's sign: inside[k] for sample k of x.
-template <int D, int N> void sample_signs(const CellField<D>& phi, const IVec<D>& c, int cell_sign, const Vec<D>* x,
+// A cell's neighbourhood_sign and, when it is 0, its octant_signs. Away from the grid's sides
+// (every index in [1, r - 2]) all those boxes lie in the 3^D cells around c, unclamped: their 3^D
+// values are read once by flat offsets, and each box's sign comes from their flags, which is the
+// same answer box_sign gives (every cell of the box negative, or none). At 128^3 the boxes'
+// coordinate loops were most of the volume's cost.
+template <int D> struct CellSigns {
+    static constexpr int k_cells = D == 2 ? 9 : 27;
+    Index offset[k_cells];                        // flat offsets of the 3^D cells, x fastest
+    int octant_cell[DimTraits<D>::n_corners][DimTraits<D>::n_corners];  // each octant's 2^D of them
+    explicit CellSigns(const IVec<D>& res) {
+        for (int k = 0; k < k_cells; ++k) {
+            Index off = 0, stride = 1;
+            for (int a = 0, rest = k; a < D; ++a, rest /= 3) {
+                off += (rest % 3 - 1) * stride;
+                stride *= res[a];
+            }
+            offset[k] = off;
+        }
+        for (int o = 0; o < DimTraits<D>::n_corners; ++o)
+            for (int m = 0; m < DimTraits<D>::n_corners; ++m) {
+                int k = 0, place = 1;
+                for (int a = 0; a < D; ++a, place *= 3) k += (((o >> a) & 1) + ((m >> a) & 1)) * place;
+                octant_cell[o][m] = k;
+            }
+    }
+    // cell: the neighbourhood's sign; octant: the octants' (only when cell is 0).
+    void operator()(const CellField<D>& phi, const IVec<D>& c, Index i, int& cell, int* octant) const {
+        const GridShape<D>& g = phi.shape;
+        bool interior = true;
+        for (int a = 0; a < D; ++a) interior = interior && c[a] >= 1 && c[a] <= g.res[a] - 2;
+        if (!interior) {
+            cell = neighbourhood_sign(phi, c);
+            if (cell == 0) octant_signs(phi, c, octant);
+            return;
+        }
+        bool neg[k_cells], not_neg[k_cells];
+        bool all_neg = true, all_not = true;
+        for (int k = 0; k < k_cells; ++k) {
+            const Real v = phi[i + offset[k]];
+            neg[k] = std::isfinite(v) && v < -1e-290;  // box_sign's tests
+            not_neg[k] = !(v < 0);
+            all_neg = all_neg && neg[k];
+            all_not = all_not && not_neg[k];
+        }
+        cell = all_neg ? -1 : all_not ? 1 : 0;
+        if (cell != 0) return;
+        for (int o = 0; o < DimTraits<D>::n_corners; ++o) {
+            bool on = true, off = true;
+            for (int m = 0; m < DimTraits<D>::n_corners; ++m) {
+                on = on && neg[octant_cell[o][m]];
+                off = off && not_neg[octant_cell[o][m]];
+            }
+            octant[o] = on ? -1 : off ? 1 : 0;
+        }
+    }
+};
+
+// The samples of the octants of sign 0 (sign: octant_signs) are interpolated, the others take
+// their octant's sign: inside[k] for sample k of x.
+template <int D, int N> void sample_signs(const CellField<D>& phi, int cell_sign, const int* sign, const Vec<D>* x,
                                           const int* octant, bool* inside) {
     if (cell_sign != 0) {
         for (int k = 0; k < N; ++k) inside[k] = cell_sign < 0;
         return;
     }
-    int sign[DimTraits<D>::n_corners];
-    octant_signs(phi, c, sign);
     Vec<D> xs[N];
     int n = 0;
     for (int k = 0; k < N; ++k)
@@ -103,6 +158,17 @@ template <int D> Overlap overlap(const CellField<D>& phi, const CellField<D>* ph
             hi = std::max(hi, tb[r].second);
         }
     }
+    const CellSigns<D> signs(g.res);
+    // The samples' offsets from a cell's lower corner, and their octants: the same in every cell.
+    std::array<Vec<D>, n_samples> sub_offset;
+    std::array<int, n_samples> sub_octant;
+    for (int k = 0; k < n_samples; ++k) {
+        sub_octant[size_t(k)] = 0;
+        for (int a = 0, rest = k; a < D; ++a, rest /= n_sub) {
+            sub_offset[size_t(k)][a] = (rest % n_sub + 0.5) * g.h / n_sub;
+            sub_octant[size_t(k)] |= (rest % n_sub >= n_sub / 2) << a;
+        }
+    }
     // The volumes of phi < 0, of phiT < 0 and of both.
     const std::array<Real, 3> vol = ordered_span_sums<3>(g.n_cells(), nx, spans, [&](Index i0, Index i1, std::array<Real, 3>& acc) {
         Real v0 = acc[0], v1 = acc[1], v2 = acc[2];
@@ -119,8 +185,9 @@ template <int D> Overlap overlap(const CellField<D>& phi, const CellField<D>* ph
             // all of one sign has that sign at every sample: a combination with non-negative
             // weights of negative values is negative, of non-negative ones is not. Only the others
             // are sampled.
-            const int sa = neighbourhood_sign(phi, c);
-            const int sb = phi_target ? neighbourhood_sign(*phi_target, c) : 1;
+            int sa, sb = 1, octant_a[DimTraits<D>::n_corners], octant_b[DimTraits<D>::n_corners];
+            signs(phi, c, i, sa, octant_a);
+            if (phi_target) signs(*phi_target, c, i, sb, octant_b);
             int na = 0, nb = 0, nab = 0;
             if (sa != 0 && sb != 0) {  // both of one sign: every sample has it
                 na = sa < 0 ? n_samples : 0;
@@ -128,23 +195,14 @@ template <int D> Overlap overlap(const CellField<D>& phi, const CellField<D>* ph
                 nab = sa < 0 && sb < 0 ? n_samples : 0;
             } else {
                 // The samples of a field that is not of one sign, as one batch (interpolate.h:
-                // the same bits as sample(), four at a time where the processor has AVX2), and
+                // the same bits as sample(), eight or four at a time with AVX-512 or AVX2), and
                 // within a cell of sign 0 only those of its octants of sign 0 (sample_signs).
                 Vec<D> x[n_samples];
-                int octant[n_samples];
-                for (int k = 0; k < n_samples; ++k) {
-                    x[k] = lo;
-                    octant[k] = 0;
-                    int rest = k;
-                    for (int a = 0; a < D; ++a) {
-                        x[k][a] += (rest % n_sub + 0.5) * g.h / n_sub;
-                        octant[k] |= (rest % n_sub >= n_sub / 2) << a;
-                        rest /= n_sub;
-                    }
-                }
+                for (int k = 0; k < n_samples; ++k) x[k] = lo + sub_offset[size_t(k)];
+                const int* octant = sub_octant.data();
                 bool ia[n_samples], ib[n_samples];
-                sample_signs<D, n_samples>(phi, c, sa, x, octant, ia);
-                if (phi_target) sample_signs<D, n_samples>(*phi_target, c, sb, x, octant, ib);
+                sample_signs<D, n_samples>(phi, sa, octant_a, x, octant, ia);
+                if (phi_target) sample_signs<D, n_samples>(*phi_target, sb, octant_b, x, octant, ib);
                 else std::fill_n(ib, n_samples, false);
                 for (int k = 0; k < n_samples; ++k) {
                     na += ia[k]; nb += ib[k]; nab += ia[k] && ib[k];
