@@ -187,9 +187,11 @@ template <int D> void advect_scalar(const CellField<D>& q, const FaceField<D>& u
         }
         sample_velocities(u, mid, v, n);
         for (int k = 0; k < n; ++k) x[k] = x[k] - dt * v[k];  // the departure points
-        if (cubic)
-            for (int k = 0; k < n; ++k) q_new[cell[k]] = sample_cubic(q, x[k]);
-        else
+        if (cubic) {
+            Real sampled[k_run];
+            sample_cells_cubic(q, x, sampled, n);
+            for (int k = 0; k < n; ++k) q_new[cell[k]] = sampled[k];
+        } else
             sample_cells(q, x, q_new.data.data() + i0, m);  // every cell traced: n == m
     });
 }

@@ -306,6 +306,12 @@ template <int D> void linear_batch(const std::vector<Real>& data, const IVec<D>&
     for (; k < n; ++k) out[k] = sample_linear<D>(data, res, g[k]);
 }
 
+// The same for sample_cubic.
+template <int D> void cubic_batch(const std::vector<Real>& data, const IVec<D>& res, const Vec<D>* g, Real* out, Index n) {
+    Index k = cubic_simd<D>(data.data(), Index(data.size()), res, g, out, n);
+    for (; k < n; ++k) out[k] = sample_cubic<D>(data, res, g[k]);
+}
+
 constexpr Index k_batch = 64;  // points converted to grid coordinates at a time
 
 }  // namespace
@@ -316,6 +322,15 @@ template <int D> void sample_cells(const CellField<D>& f, const Vec<D>* x, Real*
         const Index m = std::min(k_batch, n - k0);
         for (Index k = 0; k < m; ++k) g[k] = cell_coords(f.shape, x[k0 + k]);
         linear_batch<D>(f.data, f.shape.res, g, out + k0, m);
+    }
+}
+
+template <int D> void sample_cells_cubic(const CellField<D>& f, const Vec<D>* x, Real* out, Index n) {
+    Vec<D> g[k_batch];
+    for (Index k0 = 0; k0 < n; k0 += k_batch) {
+        const Index m = std::min(k_batch, n - k0);
+        for (Index k = 0; k < m; ++k) g[k] = cell_coords(f.shape, x[k0 + k]);
+        cubic_batch<D>(f.data, f.shape.res, g, out + k0, m);
     }
 }
 
@@ -347,7 +362,8 @@ template <int D> void sample_velocities(const FaceField<D>& u, const Vec<D>* x, 
     template Vec<D> sample_velocity<D>(const FaceField<D>&, const Vec<D>&);                \
     template void sample_velocities<D>(const FaceField<D>&, const Vec<D>*, Vec<D>*, Index);       \
     template void sample_cells<D>(const CellField<D>&, const Vec<D>*, Real*, Index);               \
-    template void sample_faces<D>(const FaceField<D>&, int, const Vec<D>*, Real*, Index);
+    template void sample_faces<D>(const FaceField<D>&, int, const Vec<D>*, Real*, Index);          \
+    template void sample_cells_cubic<D>(const CellField<D>&, const Vec<D>*, Real*, Index);
 AQ_INSTANTIATE(2)
 AQ_INSTANTIATE(3)
 #undef AQ_INSTANTIATE

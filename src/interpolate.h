@@ -38,5 +38,7 @@ template <int D> void sample_velocities(const FaceField<D>& u, const Vec<D>* x, 
 // batches (src/sample_simd.h).
 template <int D> void sample_cells(const CellField<D>& f, const Vec<D>* x, Real* out, Index n);
 template <int D> void sample_faces(const FaceField<D>& u, int axis, const Vec<D>* x, Real* out, Index n);
+// out[k] = sample_cubic(f, x[k]) for k < n, the same bits, in batches.
+template <int D> void sample_cells_cubic(const CellField<D>& f, const Vec<D>* x, Real* out, Index n);
 
 }  // namespace aq

@@ -46,6 +46,10 @@ inline VI iset1(int v) { return _mm_set1_epi32(v); }
 inline VI iadd(VI a, VI b) { return _mm_add_epi32(a, b); }
 inline VI imul(VI a, VI b) { return _mm_mullo_epi32(a, b); }
 inline VI imin(VI a, VI b) { return _mm_min_epi32(a, b); }
+inline VI imax(VI a, VI b) { return _mm_max_epi32(a, b); }
+inline VD neg(VD a) { return _mm256_xor_pd(a, set1(-0.0)); }
+// a < b ? x : y, lane by lane.
+inline VD select_lt(VD a, VD b, VD x, VD y) { return _mm256_blendv_pd(y, x, _mm256_cmp_pd(a, b, _CMP_LT_OQ)); }
 inline void istore(int* p, VI i) { _mm_storeu_si128(reinterpret_cast<__m128i*>(p), i); }
 // The masked form with every lane on: the plain one starts from an undefined register, which
 // GCC 12 reports as uninitialized.
@@ -101,6 +105,9 @@ inline VI iset1(int v) { return _mm256_set1_epi32(v); }
 inline VI iadd(VI a, VI b) { return _mm256_add_epi32(a, b); }
 inline VI imul(VI a, VI b) { return _mm256_mullo_epi32(a, b); }
 inline VI imin(VI a, VI b) { return _mm256_min_epi32(a, b); }
+inline VI imax(VI a, VI b) { return _mm256_max_epi32(a, b); }
+inline VD neg(VD a) { return _mm512_castsi512_pd(_mm512_xor_si512(_mm512_castpd_si512(a), _mm512_castpd_si512(set1(-0.0)))); }
+inline VD select_lt(VD a, VD b, VD x, VD y) { return _mm512_mask_blend_pd(_mm512_cmp_pd_mask(a, b, _CMP_LT_OQ), y, x); }
 inline void istore(int* p, VI i) { _mm256_storeu_si256(reinterpret_cast<__m256i*>(p), i); }
 inline VD gather(const double* data, VI i) { return _mm512_mask_i32gather_pd(setzero(), all, i, data, 8); }
 // Points 0, 2, 4, 6 in the 128-bit lanes of one register, 1, 3, 5, 7 in the other; unpacking
@@ -158,10 +165,22 @@ Index linear_simd(const Real* data, Index size, const IVec<D>& res, const Vec<D>
     return k;
 }
 
+template <int D>
+Index cubic_simd(const Real* data, Index size, const IVec<D>& res, const Vec<D>* g, Real* out, Index n, int max_lanes) {
+    if (size >= Index(std::numeric_limits<int>::max())) return 0;
+    Index k = 0;
+    if (max_lanes >= 8 && has_avx512())
+        for (; k + 8 <= n; k += 8) lanes8::cubic<D>(data, res, g + k, out + k);
+    if (max_lanes >= 4 && has_avx2())
+        for (; k + 4 <= n; k += 4) lanes4::cubic<D>(data, res, g + k, out + k);
+    return k;
+}
+
 #else  // no x86-64 GCC: the scalar path only
 
 template <int D> Index velocities_simd(const FaceField<D>&, const Vec<D>*, Vec<D>*, Index, int) { return 0; }
 template <int D> Index linear_simd(const Real*, Index, const IVec<D>&, const Vec<D>*, Real*, Index, int) { return 0; }
+template <int D> Index cubic_simd(const Real*, Index, const IVec<D>&, const Vec<D>*, Real*, Index, int) { return 0; }
 
 #endif
 
@@ -169,5 +188,7 @@ template Index velocities_simd<2>(const FaceField<2>&, const Vec<2>*, Vec<2>*, I
 template Index velocities_simd<3>(const FaceField<3>&, const Vec<3>*, Vec<3>*, Index, int);
 template Index linear_simd<2>(const Real*, Index, const IVec<2>&, const Vec<2>*, Real*, Index, int);
 template Index linear_simd<3>(const Real*, Index, const IVec<3>&, const Vec<3>*, Real*, Index, int);
+template Index cubic_simd<2>(const Real*, Index, const IVec<2>&, const Vec<2>*, Real*, Index, int);
+template Index cubic_simd<3>(const Real*, Index, const IVec<3>&, const Vec<3>*, Real*, Index, int);
 
 }  // namespace aq

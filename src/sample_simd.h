@@ -22,4 +22,9 @@ template <int D> Index velocities_simd(const FaceField<D>& u, const Vec<D>* x, V
 template <int D>
 Index linear_simd(const Real* data, Index size, const IVec<D>& res, const Vec<D>* g, Real* out, Index n, int max_lanes = 8);
 
+// out[k] = interpolate.cpp's sample_cubic (clamped Catmull-Rom) of data at index-space points
+// g[k], for the first points of [0, n) in the same way.
+template <int D>
+Index cubic_simd(const Real* data, Index size, const IVec<D>& res, const Vec<D>* g, Real* out, Index n, int max_lanes = 8);
+
 }  // namespace aq

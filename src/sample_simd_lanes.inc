@@ -122,3 +122,60 @@ template <int D> void linear(const Real* data, const IVec<D>& res, const Vec<D>*
     }
     storeu(out, blend_any<D>(data, stride, f, i0));
 }
+
+// catmull_rom_weights for N fractions t, the same expressions in the same order.
+inline void catmull_rom(VD t, VD w[4]) {
+    const VD t2 = mul(t, t), t3 = mul(t2, t), half = set1(0.5), two = set1(2), three = set1(3);
+    w[0] = mul(half, sub(add(neg(t), mul(two, t2)), t3));
+    w[1] = mul(half, add(sub(two, mul(set1(5), t2)), mul(three, t3)));
+    w[2] = mul(half, sub(add(t, mul(set1(4), t2)), mul(three, t3)));
+    w[3] = mul(half, sub(t3, t2));
+}
+
+// sample_cubic for N points at index-space coordinates g: the 4^D samples gathered in the scalar
+// loops' order, each sum started from +0 as there, the range of the 2^D inner ones taken in the
+// same order (which matters only for the sign of a zero), then std::clamp's choice.
+template <int D> void cubic(const Real* data, const IVec<D>& res, const Vec<D>* g, Real* out) {
+    VI off[D][4];
+    VD w[D][4];
+    Index s = 1;
+    for (int a = 0; a < D; ++a) {
+        const int r = res[a];
+        VI base;
+        VD frac;
+        locate(r, coordinate<D>(g, a), base, frac);
+        for (int t = 0; t < 4; ++t) off[a][t] = imul(imax(imin(iadd(base, iset1(t - 1)), iset1(r - 1)), iset1(0)), iset1(int(s)));
+        catmull_rom(frac, w[a]);
+        s *= r;
+    }
+    VD lo = set1(std::numeric_limits<Real>::max()), hi = set1(-std::numeric_limits<Real>::max()), sum = setzero();
+    auto range = [&](VD v) {
+        lo = vmin(v, lo);  // std::min(lo, v) is v < lo ? v : lo, which the min instruction gives with v first
+        hi = vmax(v, hi);
+    };
+    if constexpr (D == 2) {
+        for (int t1 = 0; t1 < 4; ++t1) {
+            VD row = setzero();
+            for (int t0 = 0; t0 < 4; ++t0) row = add(row, mul(w[0][t0], gather(data, iadd(off[1][t1], off[0][t0]))));
+            sum = add(sum, mul(w[1][t1], row));
+        }
+        for (int t1 = 1; t1 < 3; ++t1)
+            for (int t0 = 1; t0 < 3; ++t0) range(gather(data, iadd(off[1][t1], off[0][t0])));
+    } else {
+        for (int t2 = 0; t2 < 4; ++t2) {
+            VD plane = setzero();
+            for (int t1 = 0; t1 < 4; ++t1) {
+                const VI b = iadd(off[2][t2], off[1][t1]);
+                VD row = setzero();
+                for (int t0 = 0; t0 < 4; ++t0) row = add(row, mul(w[0][t0], gather(data, iadd(b, off[0][t0]))));
+                plane = add(plane, mul(w[1][t1], row));
+            }
+            sum = add(sum, mul(w[2][t2], plane));
+        }
+        for (int t2 = 1; t2 < 3; ++t2)
+            for (int t1 = 1; t1 < 3; ++t1)
+                for (int t0 = 1; t0 < 3; ++t0) range(gather(data, iadd(iadd(off[2][t2], off[1][t1]), off[0][t0])));
+    }
+    // std::clamp(sum, lo, hi): sum < lo ? lo : hi < sum ? hi : sum.
+    storeu(out, select_lt(sum, lo, lo, select_lt(hi, sum, hi, sum)));
+}

@@ -162,7 +162,7 @@ TEST_CASE_TEMPLATE("sample_velocity is sample_face along each axis, up to round-
 // The batched samplers take eight points at a time with AVX-512 and four with AVX2 where the
 // processor has them; they must give the scalar samplers' bits, for points inside, outside, on
 // the sides and non-finite.
-TEST_CASE_TEMPLATE("sample_velocities, sample_cells and sample_faces give the scalar samplers' bits, non-finite points too", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
+TEST_CASE_TEMPLATE("sample_velocities, sample_cells, sample_cells_cubic and sample_faces give the scalar samplers' bits, non-finite points too", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
     constexpr int D = DimT::value;
     const Real inf = std::numeric_limits<Real>::infinity(), nan = std::numeric_limits<Real>::quiet_NaN();
     for (const GridShape<D>& g : oracle_grids<D>()) {
@@ -214,6 +214,10 @@ TEST_CASE_TEMPLATE("sample_velocities, sample_cells and sample_faces give the sc
         int differ_cells = 0;
         for (size_t k = 0; k < x.size(); ++k) differ_cells += !same(s[k], sample(phi, x[k]));
         CHECK(differ_cells == 0);
+        sample_cells_cubic(phi, x.data(), s.data(), Index(x.size()));
+        int differ_cubic = 0;
+        for (size_t k = 0; k < x.size(); ++k) differ_cubic += !same(s[k], sample_cubic(phi, x[k]));
+        CHECK(differ_cubic == 0);
         for (const int lanes : {4, 8}) {
             std::vector<Vec<D>> gx(x.size());
             for (size_t k = 0; k < x.size(); ++k) gx[k] = cell_coords(g, x[k]);
@@ -221,6 +225,10 @@ TEST_CASE_TEMPLATE("sample_velocities, sample_cells and sample_faces give the sc
             int differ_width = 0;
             for (Index k = 0; k < done; ++k) differ_width += !same(s[size_t(k)], sample(phi, x[size_t(k)]));
             CHECK(differ_width == 0);
+            const Index done_cubic = cubic_simd<D>(phi.data.data(), Index(phi.data.size()), g.res, gx.data(), s.data(), Index(x.size()), lanes);
+            int differ_width_cubic = 0;
+            for (Index k = 0; k < done_cubic; ++k) differ_width_cubic += !same(s[size_t(k)], sample_cubic(phi, x[size_t(k)]));
+            CHECK(differ_width_cubic == 0);
         }
         for (int a = 0; a < D; ++a) {
             sample_faces(u, a, x.data(), s.data(), Index(x.size()));
