@@ -220,7 +220,6 @@ template <int D> void ParticleLevelSet<D>::reseed(const CellField<D>& phi) {
         sample_cells(phi, x_.data() + p0, phi_x, m);
         for (Index p = p0; p < p0 + m; ++p) keep[size_t(p)] = !(std::abs(phi_x[p - p0]) > (params_.band + 1) * h);
     });
-    std::vector<int> count(size_t(g.n_cells()), 0);
     size_t kept = 0;
     for (size_t p = 0; p < x_.size(); ++p) {
         if (!keep[p]) continue;
@@ -228,17 +227,27 @@ template <int D> void ParticleLevelSet<D>::reseed(const CellField<D>& phi) {
         r_[kept] = r_[p];
         s_[kept] = s_[p];
         ++kept;
-        const Vec<D> gx = cell_coords(g, x_[p]);
-        IVec<D> c;
-        for (int a = 0; a < D; ++a) c[a] = std::clamp(int(std::lround(gx[a])), 0, g.res[a] - 1);
-        ++count[size_t(g.index(c))];
     }
     x_.resize(kept);
     r_.resize(kept);
     s_.resize(kept);
-    for (Index i = 0; i < g.n_cells(); ++i)
-        if (std::abs(phi[i]) < params_.band * h && count[size_t(i)] < per_cell() / 2)
-            add_particles(phi, g.coord(i), per_cell() - count[size_t(i)]);
+    // Each particle counted in its nearest cell, in parallel (the counts do not depend on the
+    // order): at 128^3 a serial pass over 2.3M particles had been most of a reseed's 57 ms.
+    std::vector<int> count(size_t(g.n_cells()), 0);
+#pragma omp parallel for schedule(static)
+    for (Index p = 0; p < Index(kept); ++p) {
+        const Vec<D> gx = cell_coords(g, x_[size_t(p)]);
+        IVec<D> c;
+        for (int a = 0; a < D; ++a) c[a] = std::clamp(int(std::lround(gx[a])), 0, g.res[a] - 1);
+#pragma omp atomic
+        ++count[size_t(g.index(c))];
+    }
+    // The cells short of particles, found in parallel and then filled in cell order: add_particles
+    // draws from one random sequence, so the particles are those of the serial loop.
+    const std::vector<Index> short_cells = ordered_lists<Index>(g.n_cells(), [&](Index i, std::vector<Index>& list) {
+        if (std::abs(phi[i]) < params_.band * h && count[size_t(i)] < per_cell() / 2) list.push_back(i);
+    });
+    for (const Index i : short_cells) add_particles(phi, g.coord(i), per_cell() - count[size_t(i)]);
 }
 
 template class ParticleLevelSet<2>;
