@@ -31,7 +31,7 @@ LiquidSolver<D>::LiquidSolver(const GridShape<D>& grid, const SolverParams<D>& p
 
 template <int D> void LiquidSolver<D>::set_liquid(const CellField<D>& phi) {
     phi_ = phi;
-    aq::reinitialize(phi_, 2, high_order_reinit());
+    aq::reinitialize(phi_, 2, high_order_reinit(), reinit_band_cells());
     if (params_.particles.enabled) particles_.seed(phi_);
     volume0_ = liquid_volume(phi_);
 }
@@ -233,7 +233,9 @@ template <int D> bool LiquidSolver<D>::high_order_reinit() const {
 // the velocity advection's near-liquid test (3), the jump control and surface tension (2 to 3);
 // beyond that only the sign counts. The band is the deepest of them and 2 cells more (8 by
 // default), where phi is the distance the whole-grid sweep gives. The first redistancing
-// (set_liquid) sweeps everything: it is done once.
+// (set_liquid) keeps to the band too: a whole-grid distance there made phi's back-trace trace
+// every cell until the first redistancing of the run (at 128^3, 45 ms a step instead of 19 for
+// the dam break's first three steps), for values nothing reads.
 template <int D> Real LiquidSolver<D>::reinit_band_cells() const {
     return std::max<Real>(Real(extrapolation_layers()), params_.particles.band + 1) + 2;
 }
