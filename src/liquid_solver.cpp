@@ -245,8 +245,7 @@ template <int D> void LiquidSolver<D>::reinitialize() {
     if (!params_.particles.enabled) return;
     // Reinitialization moves the interface a little; the particles put it back and their radii
     // follow the new distances (Enright et al. 2002 §3.3).
-    particles_.correct(phi_, use_air_particles());
-    particles_.adjust_radii(phi_);
+    particles_.correct_and_adjust_radii(phi_, use_air_particles());
 }
 
 template <int D> void LiquidSolver<D>::apply_gravity(Real dt) {

@@ -197,17 +197,43 @@ template <int D> Index ParticleLevelSet<D>::repair(CellField<D>& phi, const std:
     return Index(esc.size());
 }
 
+template <int D> Real ParticleLevelSet<D>::adjusted_radius(Index p, Real phi_x, Real h) const {
+    const Real sp = s_[size_t(p)] * phi_x;
+    if (sp < 0) return r_[size_t(p)];  // still escaped: keep its radius (it is an under-resolved feature)
+    return std::clamp(sp, params_.r_min * h, params_.r_max * h);
+}
+
 template <int D> void ParticleLevelSet<D>::adjust_radii(const CellField<D>& phi) {
     const Real h = phi.shape.h;
     for_each_block([&](Index p0, Index m) {
         Real phi_x[k_block];
         sample_cells(phi, x_.data() + p0, phi_x, m);
+        for (Index p = p0; p < p0 + m; ++p) r_[size_t(p)] = adjusted_radius(p, phi_x[p - p0], h);
+    });
+}
+
+// At 128^3 the dam break's redistancing had sampled 3.7M particles one and a half times (the
+// liquid's for the escape test, then all for the radii), and most of its calls find no escape.
+template <int D> Index ParticleLevelSet<D>::correct_and_adjust_radii(CellField<D>& phi, bool use_air) {
+    const Real h = phi.shape.h;
+    std::vector<char> out(x_.size(), 0);
+    r_next_.resize(x_.size());
+    for_each_block([&](Index p0, Index m) {
+        Real phi_x[k_block];
+        sample_cells(phi, x_.data() + p0, phi_x, m);  // a particle's sample is the same in any batch
         for (Index p = p0; p < p0 + m; ++p) {
-            const Real sp = s_[size_t(p)] * phi_x[p - p0];
-            if (sp < 0) continue;  // still escaped: keep its radius (it is an under-resolved feature)
-            r_[size_t(p)] = std::clamp(sp, params_.r_min * h, params_.r_max * h);
+            if (use_air || !(s_[size_t(p)] > 0)) out[size_t(p)] = !(s_[size_t(p)] * phi_x[p - p0] >= -r_[size_t(p)]);  // test_escapes
+            r_next_[size_t(p)] = adjusted_radius(p, phi_x[p - p0], h);
         }
     });
+    const std::vector<Index> esc = flagged(out);
+    if (esc.empty()) {  // phi stays as it was: the radii from its samples are adjust_radii's
+        r_.swap(r_next_);
+        return 0;
+    }
+    repair(phi, esc);
+    adjust_radii(phi);
+    return Index(esc.size());
 }
 
 template <int D> void ParticleLevelSet<D>::reseed(const CellField<D>& phi) {

@@ -34,6 +34,10 @@ public:
     // After reinitialization (§3.3): radius = clamp(s phi(x), r_min, r_max) for particles that
     // have not escaped.
     void adjust_radii(const CellField<D>& phi);
+    // correct(phi, use_air), then adjust_radii(phi), with one sample of phi at each particle for
+    // both: the radii from it stand unless a particle escaped (phi then changed near it, and the
+    // radii are taken again from the repaired phi). The result of the two calls.
+    Index correct_and_adjust_radii(CellField<D>& phi, bool use_air = true);
     // Drops particles that left the band and tops up band cells that have too few (§3.4).
     void reseed(const CellField<D>& phi);
 
@@ -60,11 +64,14 @@ private:
     Index repair(CellField<D>& phi, const std::vector<Index>& esc) const;
     // Adds n particles to cell c of phi's grid.
     void add_particles(const CellField<D>& phi, const IVec<D>& c, int n);
+    // adjust_radii's radius of particle p where phi is phi_x.
+    Real adjusted_radius(Index p, Real phi_x, Real h) const;
 
     ParticleLevelSetParams params_;
     std::vector<Vec<D>> x_;
     std::vector<Real> r_;
     std::vector<std::int8_t> s_;   // +1 air side, -1 liquid side
+    std::vector<Real> r_next_;     // correct_and_adjust_radii's radii before they stand (kept: no new pages a call)
     std::mt19937_64 rng_{20020101};  // fixed seed: runs are reproducible
 };
 

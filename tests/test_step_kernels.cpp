@@ -429,6 +429,35 @@ TEST_CASE_TEMPLATE("particles: advect_and_correct gives the bits of advect then 
     }
 }
 
+TEST_CASE_TEMPLATE("particles: correct_and_adjust_radii gives the bits of correct then adjust_radii, with escapes and without", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
+    constexpr int D = DimT::value;
+    const GridShape<D> g = test::unit_grid<D>(D == 2 ? 64 : 24);
+    CellField<D> phi0 = column_and_drop(g);
+    reinitialize(phi0, 2, false);
+    const FaceField<D> u = test::swirl<D>(g);
+    for (const bool use_air : {true, false}) {
+        for (const Real dt : {0.0, 0.03}) {  // no move: nothing escapes; a cell or so: many do
+            ParticleLevelSet<D> apart{ParticleLevelSetParams{}}, fused{ParticleLevelSetParams{}};
+            apart.seed(phi0);
+            fused.seed(phi0);
+            apart.advect(u, dt);
+            fused.advect(u, dt);
+            CellField<D> phi_apart = phi0, phi_fused = phi0;
+            reinitialize(phi_apart, 2, false, 8);  // what the step does before them
+            reinitialize(phi_fused, 2, false, 8);
+            const Index esc_apart = apart.correct(phi_apart, use_air);
+            apart.adjust_radii(phi_apart);
+            const Index esc_fused = fused.correct_and_adjust_radii(phi_fused, use_air);
+            INFO("D=" << D << ", use_air " << use_air << ", dt " << dt);
+            CHECK((dt == 0) == (esc_apart == 0));
+            CHECK(esc_fused == esc_apart);
+            CHECK(fused.radii() == apart.radii());
+            CHECK(fused.positions() == apart.positions());
+            CHECK(phi_fused.data == phi_apart.data);
+        }
+    }
+}
+
 TEST_CASE_TEMPLATE("the particle correction gives the two-grid union's bits: phi+ and phi- from every escaped sphere, the smaller kept", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
     constexpr int D = DimT::value;
     const GridShape<D> g = test::unit_grid<D>(D == 2 ? 64 : 24);
