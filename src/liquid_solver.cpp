@@ -395,28 +395,36 @@ template <int D> void LiquidSolver<D>::measure(StepMetrics& m, const std::vector
     std::vector<Real> ke_k(size_t(n_k), 0), vmax_k(size_t(n_k), 0);
     std::vector<int> bad_k(size_t(n_k), 0);  // non-finite phi or velocity
     const Index n_slab = grid_.n_cells() / n_k;
+    const int nx = grid_.res[0];
+    // Row by row, each face found by offsets from the row's first: the lower face along a of cell
+    // x is at x plus the row's offset in the face grid of a, the upper one a stride further.
+    std::array<IVec<D>, D> fres;
+    std::array<Index, D> fstride;
+    for (int a = 0; a < D; ++a) {
+        fres[size_t(a)] = grid_.face_res(a);
+        fstride[size_t(a)] = GridShape<D>::stride(fres[size_t(a)], a);
+    }
 #pragma omp parallel for schedule(static)
     for (int k = 0; k < n_k; ++k) {
-        IVec<D> c = IVec<D>::Zero();
-        c[D - 1] = k;
         Real ke = 0, vmax = 0;
         int bad = 0;
-        for (Index j = 0; j < n_slab; ++j) {
-            const Index i = Index(k) * n_slab + j;
-            if (j > 0)
-                for (int a = 0; a < D - 1; ++a) {  // odometer over the slab
-                    if (++c[a] < grid_.res[a]) break;
-                    c[a] = 0;
-                }
-            if (!std::isfinite(phi_[i])) ++bad;
-            const bool liquid = phi_[i] < 0;
-            if (!liquid && !both) continue;
-            const Real rho = liquid ? params_.fluid.rho_liquid : params_.fluid.rho_air;
-            Vec<D> v;
-            for (int a = 0; a < D; ++a) v[a] = 0.5 * (u_(a, c) + u_(a, c + unit<D>(a)));
-            if (!v.allFinite()) ++bad;
-            ke += 0.5 * rho * v.squaredNorm() * cell;
-            vmax = std::max(vmax, v.norm());
+        for (Index j0 = 0; j0 < n_slab; j0 += nx) {
+            const Index i0 = Index(k) * n_slab + j0;
+            const IVec<D> c = grid_.coord(i0);
+            const Real* u_row[D];
+            for (int a = 0; a < D; ++a) u_row[a] = u_.u[size_t(a)].data() + GridShape<D>::flat(fres[size_t(a)], c);
+            for (int x = 0; x < nx; ++x) {
+                const Index i = i0 + x;
+                if (!std::isfinite(phi_[i])) ++bad;
+                const bool liquid = phi_[i] < 0;
+                if (!liquid && !both) continue;
+                const Real rho = liquid ? params_.fluid.rho_liquid : params_.fluid.rho_air;
+                Vec<D> v;
+                for (int a = 0; a < D; ++a) v[a] = 0.5 * (u_row[a][x] + u_row[a][x + fstride[size_t(a)]]);
+                if (!v.allFinite()) ++bad;
+                ke += 0.5 * rho * v.squaredNorm() * cell;
+                vmax = std::max(vmax, v.norm());
+            }
         }
         ke_k[size_t(k)] = ke;
         vmax_k[size_t(k)] = vmax;
