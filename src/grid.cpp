@@ -26,6 +26,7 @@ template <int D> Real GridShape<D>::cell_volume() const {
 // those vectorize. The rows of x are cut into chunks to give the threads work (in 3D the z pass
 // is one block of lines). At 136^3 this took the redistancing's band (r = 8) from 7-13 ms to 1.
 template <int D> std::vector<char> dilate_box(const IVec<D>& res, const std::vector<char>& mask, int r) {
+    r = std::clamp(r, 0, res.maxCoeff());  // a radius beyond the grid reaches all of it
     const Index n = Index(mask.size());
     std::vector<char> out(mask.size()), tmp;
     const char* src = mask.data();

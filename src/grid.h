@@ -168,7 +168,7 @@ inline void face_cells(const IVec<D>& res, int a, const IVec<D>& c, Index& lo, I
 template <int D> Real max_face_speed(const FaceField<D>& u);
 
 // The cells within `radius` cells (Chebyshev) of a marked cell of a grid of resolution res, the
-// marked ones included (mask: one char a cell, flat index).
+// marked ones included (mask: one char a cell, flat index); a negative radius counts as 0.
 template <int D> std::vector<char> dilate_box(const IVec<D>& res, const std::vector<char>& mask, int radius);
 
 }  // namespace aq

@@ -251,6 +251,8 @@ void sweep_distance(std::vector<Real>& d, const std::vector<char>& fixed, const 
             k1 = std::max(k1, x_down ? nx - lo : hi);
             any_stale = any_stale || stale(bases[r] / nx, ys[r], has_lo, has_hi);
         }
+        // (Rows are not skipped one by one: a row's update reads the row before it in the block,
+        // which may change in this very sweep.)
         if (k0 >= k1 || !any_stale) return;
         bool row_changed[k_skew] = {};
         for (int t = k0; t < k1 + n_rows - 1; ++t)
@@ -330,7 +332,8 @@ template <int D> void reinitialize_in_box(CellField<D>& phi, int n_rounds, bool 
     // that value as the surface comes nearer, where the air's velocity is 0.)
     const Real far = narrow_band * g.h;
     std::vector<char> band_far;
-    if (far < std::numeric_limits<Real>::infinity()) band_far = dilate_box<D>(g.res, fixed, int(std::ceil(narrow_band)));
+    if (far < std::numeric_limits<Real>::infinity())  // (a band wider than the grid is all of it)
+        band_far = dilate_box<D>(g.res, fixed, int(std::ceil(std::min<Real>(narrow_band, g.res.maxCoeff()))));
     if (high_order) {
         // Band: the cells within band_cells (box distance) of a cell next to the interface. It
         // holds the 6^D interpolation stencil of every interface point and the 3^D curvature

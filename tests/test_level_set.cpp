@@ -5,7 +5,9 @@
 #include "overlap.h"
 #include "test_helpers.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <utility>
 
@@ -83,6 +85,104 @@ TEST_CASE_TEMPLATE("a narrow-band reinitialization gives the whole-grid distance
             CHECK(clamped_ok == g.n_cells() - inside);
             CHECK(worst == doctest::Approx(band * g.h).epsilon(1e-12));
         }
+    }
+}
+
+// SPEC §1 step 3 written the plain way: the copy padded across the sides (4 layers, linear), the
+// cells next to a sign change fixed at phi / |grad phi| capped by the nearest axis crossing, then
+// 2 rounds of 2^D Gauss-Seidel sweeps over every cell in the plain order (Zhao 2005). The solver's
+// sweep skews its rows, pipelines its planes over the threads, skips unchanged blocks and finds
+// the fixed cells row by row; none of that may change a bit.
+template <int D> CellField<D> plain_reinitialize(const CellField<D>& phi) {
+    const GridShape<D>& g = phi.shape;
+    constexpr int pad = 4;
+    const GridShape<D> gp(g.res + IVec<D>::Constant(2 * pad), g.h, g.origin - Vec<D>::Constant(pad * g.h));
+    CellField<D> q(gp);
+    for_each_cell(g, [&](const IVec<D>& c, Index i) { q(c + IVec<D>::Constant(pad)) = phi[i]; });
+    for (int a = 0; a < D; ++a) {
+        const int n = g.res[a];
+        for_each_cell(gp, [&](const IVec<D>& c, Index) {
+            for (int b = a + 1; b < D; ++b)
+                if (c[b] < pad || c[b] >= pad + g.res[b]) return;  // later axes: their interior only
+            const int k = c[a] - pad;
+            if (k >= 0 && k < n) return;
+            IVec<D> e = c, in = c;
+            e[a] = (k < 0 ? 0 : n - 1) + pad;
+            in[a] = (k < 0 ? 1 : n - 2) + pad;
+            const int m = k < 0 ? -k : k - (n - 1);
+            q(c) = q(e) + m * (q(e) - q(in));
+        });
+    }
+    const Real big = std::numeric_limits<Real>::max() / 4, h = g.h;
+    std::vector<Real> d(q.data.size(), big);
+    std::vector<char> fixed(q.data.size(), 0);
+    for_each_cell(gp, [&](const IVec<D>& c, Index i) {
+        const Real p = q[i];
+        Real nearest = std::numeric_limits<Real>::max();
+        for (int a = 0; a < D; ++a)
+            for (const int s : {-1, 1}) {
+                IVec<D> n = c;
+                n[a] += s;
+                if (!gp.inside(n)) continue;
+                if ((p < 0) != (q(n) < 0)) nearest = std::min(nearest, h * p / (p - q(n)));
+            }
+        if (p != 0 && nearest == std::numeric_limits<Real>::max()) return;
+        const Real grad = gradient(q, c).norm();
+        d[size_t(i)] = p == 0 ? 0 : grad > 1e-12 ? std::min(std::abs(p) / grad, nearest) : nearest;
+        fixed[size_t(i)] = 1;
+    });
+    for (int round = 0; round < 2; ++round)
+        for (int dirs = 0; dirs < DimTraits<D>::n_corners; ++dirs)
+            for_each_point_swept<D>(gp.res, dirs, [&](const IVec<D>& c, Index i) {
+                if (fixed[size_t(i)]) return;
+                Real m[D];
+                bool any = false;
+                for (int a = 0; a < D; ++a) {
+                    m[a] = big;
+                    for (const int s : {-1, 1}) {
+                        IVec<D> n = c;
+                        n[a] += s;
+                        if (gp.inside(n)) m[a] = std::min(m[a], d[size_t(gp.index(n))]);
+                    }
+                    any = any || m[a] < big;
+                }
+                if (!any) return;
+                std::sort(m, m + D);
+                Real u = m[0] + h;
+                for (int k = 1; k < D && u > m[k]; ++k) {
+                    Real sum = 0, sum2 = 0;
+                    for (int j = 0; j <= k; ++j) { sum += m[j]; sum2 += m[j] * m[j]; }
+                    const Real disc = sum * sum - (k + 1) * (sum2 - h * h);
+                    u = (sum + std::sqrt(std::max(disc, Real(0)))) / (k + 1);
+                }
+                d[size_t(i)] = std::min(d[size_t(i)], u);
+            });
+    CellField<D> out(g);
+    for_each_cell(g, [&](const IVec<D>& c, Index i) {
+        const Real di = d[size_t(gp.index(c + IVec<D>::Constant(pad)))];
+        out[i] = phi[i] < 0 ? -di : di;
+    });
+    return out;
+}
+
+TEST_CASE_TEMPLATE("reinitialization gives the bits of plain fast sweeping", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
+    constexpr int D = DimT::value;
+    const GridShape<D> g = test::unit_grid<D>(D == 2 ? 90 : 36);
+    const Vec<D> c1 = test::off_center<D>(0.34, 0.40, 0.45), c2 = test::off_center<D>(0.70, 0.62, 0.55);
+    // Two balls under a function far from a distance, and a tilted pool that meets the walls.
+    for (int shape = 0; shape < 2; ++shape) {
+        CellField<D> phi(g);
+        for_each_cell(g, [&](const IVec<D>& q, Index i) {
+            const Vec<D> x = g.cell_center(q);
+            phi[i] = shape == 0 ? std::min(3 * ((x - c1).squaredNorm() - 0.22 * 0.22), 3 * ((x - c2).squaredNorm() - 0.12 * 0.12))
+                                : 0.7 * (x[1] - 0.3 - 0.2 * x[0] + 0.1 * x[D - 1]);
+        });
+        const CellField<D> plain = plain_reinitialize(phi);
+        reinitialize(phi, 2, false);
+        Index differ = 0;
+        for (Index i = 0; i < g.n_cells(); ++i) differ += !(phi[i] == plain[i]);
+        INFO("D=" << D << " shape " << shape);
+        CHECK(differ == 0);
     }
 }
 
