@@ -24,6 +24,29 @@ inline void neighbour_sum_row(const std::array<std::vector<T>, D>& up, const std
     const T* xr = x + base;
     T* o = out_row;
     const int i0 = std::max(lo, 1), i1 = std::min(hi, nx - 1);
+    bool inner = true;  // the row has neighbour rows on both sides along every other axis
+    for (int a = 1; a < D; ++a) inner = inner && c[a] > 0 && c[a] + 1 < res[a];
+    if (inner) {
+        // All the terms of a cell in one pass, in the order of the passes below (the same bits):
+        // one sweep of the row instead of 2D - 1, and at 256^3 the double apply moved 30 % more
+        // GB/s (docs/performance.md).
+        const T* u1 = up[1].data() + base;
+        const T* u2 = D > 2 ? up[size_t(D - 1)].data() + base : u1;
+        const Index s1 = stride[1], s2 = D > 2 ? stride[size_t(D - 1)] : 0;
+        auto outer = [&](int i, T sum) {
+            sum += u1[i - s1] * xr[i - s1];
+            sum += u1[i] * xr[i + s1];
+            if constexpr (D > 2) {
+                sum += u2[i - s2] * xr[i - s2];
+                sum += u2[i] * xr[i + s2];
+            }
+            return sum;
+        };
+        if (lo == 0) o[0] = outer(0, nx > 1 ? u0[0] * xr[1] : T(0));
+        for (int i = i0; i < i1; ++i) o[i] = outer(i, u0[i - 1] * xr[i - 1] + u0[i] * xr[i + 1]);
+        if (hi == nx && nx > 1) o[nx - 1] = outer(nx - 1, u0[nx - 2] * xr[nx - 2]);
+        return;
+    }
     if (lo == 0) o[0] = nx > 1 ? u0[0] * xr[1] : T(0);
     for (int i = i0; i < i1; ++i) o[i] = u0[i - 1] * xr[i - 1] + u0[i] * xr[i + 1];
     if (hi == nx && nx > 1) o[nx - 1] = u0[nx - 2] * xr[nx - 2];
