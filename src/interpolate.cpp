@@ -314,33 +314,32 @@ template <int D> void cubic_batch(const std::vector<Real>& data, const IVec<D>& 
 
 constexpr Index k_batch = 64;  // points converted to grid coordinates at a time
 
+// batch(g, out, m) for the points x, coords(x) taking each to its grid's coordinates, k_batch at
+// a time.
+template <int D, class Coords, class Batch> void in_batches(const Vec<D>* x, Real* out, Index n, Coords&& coords, Batch&& batch) {
+    Vec<D> g[k_batch];
+    for (Index k0 = 0; k0 < n; k0 += k_batch) {
+        const Index m = std::min(k_batch, n - k0);
+        for (Index k = 0; k < m; ++k) g[k] = coords(x[k0 + k]);
+        batch(g, out + k0, m);
+    }
+}
+
 }  // namespace
 
 template <int D> void sample_cells(const CellField<D>& f, const Vec<D>* x, Real* out, Index n) {
-    Vec<D> g[k_batch];
-    for (Index k0 = 0; k0 < n; k0 += k_batch) {
-        const Index m = std::min(k_batch, n - k0);
-        for (Index k = 0; k < m; ++k) g[k] = cell_coords(f.shape, x[k0 + k]);
-        linear_batch<D>(f.data, f.shape.res, g, out + k0, m);
-    }
+    in_batches<D>(x, out, n, [&](const Vec<D>& p) { return cell_coords(f.shape, p); },
+                  [&](const Vec<D>* g, Real* o, Index m) { linear_batch<D>(f.data, f.shape.res, g, o, m); });
 }
 
 template <int D> void sample_cells_cubic(const CellField<D>& f, const Vec<D>* x, Real* out, Index n) {
-    Vec<D> g[k_batch];
-    for (Index k0 = 0; k0 < n; k0 += k_batch) {
-        const Index m = std::min(k_batch, n - k0);
-        for (Index k = 0; k < m; ++k) g[k] = cell_coords(f.shape, x[k0 + k]);
-        cubic_batch<D>(f.data, f.shape.res, g, out + k0, m);
-    }
+    in_batches<D>(x, out, n, [&](const Vec<D>& p) { return cell_coords(f.shape, p); },
+                  [&](const Vec<D>* g, Real* o, Index m) { cubic_batch<D>(f.data, f.shape.res, g, o, m); });
 }
 
 template <int D> void sample_faces(const FaceField<D>& u, int axis, const Vec<D>* x, Real* out, Index n) {
-    Vec<D> g[k_batch];
-    for (Index k0 = 0; k0 < n; k0 += k_batch) {
-        const Index m = std::min(k_batch, n - k0);
-        for (Index k = 0; k < m; ++k) g[k] = face_coords(u.shape, axis, x[k0 + k]);
-        linear_batch<D>(u.u[size_t(axis)], u.shape.face_res(axis), g, out + k0, m);
-    }
+    in_batches<D>(x, out, n, [&](const Vec<D>& p) { return face_coords(u.shape, axis, p); },
+                  [&](const Vec<D>* g, Real* o, Index m) { linear_batch<D>(u.u[size_t(axis)], u.shape.face_res(axis), g, o, m); });
 }
 
 template <int D> void sample_velocities(const FaceField<D>& u, const Vec<D>* x, Vec<D>* v, Index n) {

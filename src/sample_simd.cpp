@@ -141,39 +141,40 @@ bool has_avx512() {
     return yes;
 }
 
+// eight(k) for k = 0, 8, ... while 8 points are left and the processor has AVX-512, then
+// four(k) while 4 are left and it has AVX2; the number of points done.
+template <class Eight, class Four> Index by_lanes(Index n, int max_lanes, Eight&& eight, Four&& four) {
+    Index k = 0;
+    if (max_lanes >= 8 && has_avx512())
+        for (; k + 8 <= n; k += 8) eight(k);
+    if (max_lanes >= 4 && has_avx2())
+        for (; k + 4 <= n; k += 4) four(k);
+    return k;
+}
+
 }  // namespace
 
 template <int D> Index velocities_simd(const FaceField<D>& u, const Vec<D>* x, Vec<D>* v, Index n, int max_lanes) {
     for (int a = 0; a < D; ++a)
         if (u.shape.n_faces(a) >= Index(std::numeric_limits<int>::max())) return 0;  // the 32-bit indices
-    Index k = 0;
-    if (max_lanes >= 8 && has_avx512())
-        for (; k + 8 <= n; k += 8) lanes8::velocities<D>(u, x + k, v + k);
-    if (max_lanes >= 4 && has_avx2())
-        for (; k + 4 <= n; k += 4) lanes4::velocities<D>(u, x + k, v + k);
-    return k;
+    return by_lanes(
+        n, max_lanes, [&](Index k) { lanes8::velocities<D>(u, x + k, v + k); }, [&](Index k) { lanes4::velocities<D>(u, x + k, v + k); });
 }
 
 template <int D>
 Index linear_simd(const Real* data, Index size, const IVec<D>& res, const Vec<D>* g, Real* out, Index n, int max_lanes) {
     if (size >= Index(std::numeric_limits<int>::max())) return 0;
-    Index k = 0;
-    if (max_lanes >= 8 && has_avx512())
-        for (; k + 8 <= n; k += 8) lanes8::linear<D>(data, res, g + k, out + k);
-    if (max_lanes >= 4 && has_avx2())
-        for (; k + 4 <= n; k += 4) lanes4::linear<D>(data, res, g + k, out + k);
-    return k;
+    return by_lanes(
+        n, max_lanes, [&](Index k) { lanes8::linear<D>(data, res, g + k, out + k); },
+        [&](Index k) { lanes4::linear<D>(data, res, g + k, out + k); });
 }
 
 template <int D>
 Index cubic_simd(const Real* data, Index size, const IVec<D>& res, const Vec<D>* g, Real* out, Index n, int max_lanes) {
     if (size >= Index(std::numeric_limits<int>::max())) return 0;
-    Index k = 0;
-    if (max_lanes >= 8 && has_avx512())
-        for (; k + 8 <= n; k += 8) lanes8::cubic<D>(data, res, g + k, out + k);
-    if (max_lanes >= 4 && has_avx2())
-        for (; k + 4 <= n; k += 4) lanes4::cubic<D>(data, res, g + k, out + k);
-    return k;
+    return by_lanes(
+        n, max_lanes, [&](Index k) { lanes8::cubic<D>(data, res, g + k, out + k); },
+        [&](Index k) { lanes4::cubic<D>(data, res, g + k, out + k); });
 }
 
 #else  // no x86-64 GCC: the scalar path only
