@@ -43,10 +43,12 @@ template <int D> std::vector<char> dilate_box(const IVec<D>& res, const std::vec
                 std::memset(o, 0, size_t(m));
                 int first = 0;
                 while (first < m && !s[first]) ++first;
+                int covered = 0;  // the cells before it are marked already: a dense row costs O(m)
                 for (int x = first; x < m; ++x) {
                     if (!s[x]) continue;
-                    const int lo = std::max(0, x - r), hi = std::min(m - 1, x + r);
-                    std::memset(o + lo, 1, size_t(hi - lo + 1));
+                    const int lo = std::max({0, x - r, covered}), hi = std::min(m - 1, x + r);
+                    if (hi >= lo) std::memset(o + lo, 1, size_t(hi - lo + 1));
+                    covered = std::max(covered, hi + 1);
                 }
             }
         } else {
@@ -57,9 +59,9 @@ template <int D> std::vector<char> dilate_box(const IVec<D>& res, const std::vec
             for (Index task = 0; task < outer * chunks; ++task) {
                 const Index o = task / chunks, j0 = (task % chunks) * k_chunk, w = std::min(inner, j0 + k_chunk) - j0;
                 const Index base = o * inner * m + j0;
-                thread_local std::vector<std::uint16_t> count;  // at most min(2r + 1, m) < 65536
+                thread_local std::vector<std::uint32_t> count;  // at most min(2r + 1, m)
                 count.assign(size_t(w), 0);
-                std::uint16_t* cnt = count.data();
+                std::uint32_t* cnt = count.data();
                 for (int k = 0; k < window; ++k) {
                     const char* s = src + base + Index(k) * inner;
                     for (Index j = 0; j < w; ++j) cnt[j] += s[j];

@@ -6,7 +6,9 @@
 
 #include <limits>
 
-#if defined(__x86_64__) && defined(__GNUC__)
+// GCC only: clang defines __GNUC__ too but ignores `#pragma GCC target`, so it takes the scalar
+// path (as the smoother's clones do, smooth_kernels.cpp).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #include <immintrin.h>
 #define AQ_HAVE_SIMD_PATHS 1
 #endif
