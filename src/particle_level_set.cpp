@@ -118,12 +118,12 @@ void ParticleLevelSet<D>::test_escapes(const CellField<D>& phi, bool use_air, In
     Index which[k_block];
     Index n = 0;
     for (Index p = p0; p < p0 + m; ++p)
-        if (use_air || !(s_[size_t(p)] > 0)) { x[n] = x_[size_t(p)]; which[n++] = p; }  // tested particles only
+        if (tested(p, use_air)) { x[n] = x_[size_t(p)]; which[n++] = p; }  // tested particles only
     Real phi_x[k_block];
     sample_cells(phi, x, phi_x, n);
     for (Index k = 0; k < n; ++k) {
         const Index p = which[k];
-        out[size_t(p)] = !(s_[size_t(p)] * phi_x[k] >= -r_[size_t(p)]);  // not within its radius on its side
+        out[size_t(p)] = escaped_at(p, phi_x[k]);
     }
 }
 
@@ -222,7 +222,7 @@ template <int D> Index ParticleLevelSet<D>::correct_and_adjust_radii(CellField<D
         Real phi_x[k_block];
         sample_cells(phi, x_.data() + p0, phi_x, m);  // a particle's sample is the same in any batch
         for (Index p = p0; p < p0 + m; ++p) {
-            if (use_air || !(s_[size_t(p)] > 0)) out[size_t(p)] = !(s_[size_t(p)] * phi_x[p - p0] >= -r_[size_t(p)]);  // test_escapes
+            if (tested(p, use_air)) out[size_t(p)] = escaped_at(p, phi_x[p - p0]);
             r_next_[size_t(p)] = adjusted_radius(p, phi_x[p - p0], h);
         }
     });

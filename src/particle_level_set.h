@@ -64,6 +64,10 @@ private:
     Index repair(CellField<D>& phi, const std::vector<Index>& esc) const;
     // Adds n particles to cell c of phi's grid.
     void add_particles(const CellField<D>& phi, const IVec<D>& c, int n);
+    // Whether the escape test looks at particle p (the air's only with use_air), and whether it
+    // has escaped where phi is phi_x (not within its radius on its side).
+    bool tested(Index p, bool use_air) const { return use_air || !(s_[size_t(p)] > 0); }
+    bool escaped_at(Index p, Real phi_x) const { return !(s_[size_t(p)] * phi_x >= -r_[size_t(p)]); }
     // adjust_radii's radius of particle p where phi is phi_x.
     Real adjusted_radius(Index p, Real phi_x, Real h) const;
 

@@ -374,12 +374,22 @@ TEST_CASE_TEMPLATE("velocity extrapolation: a plane's values carried straight up
     CHECK(worst <= 1e-14);
 }
 
+// The particle tests' grid, level set (a column and a drop, redistanced) and swirling velocity.
+template <int D> struct ParticleScene {
+    GridShape<D> g = test::unit_grid<D>(D == 2 ? 64 : 24);
+    CellField<D> phi = redistanced(column_and_drop(g));
+    FaceField<D> u = test::swirl<D>(g);
+    static CellField<D> redistanced(CellField<D> f) {
+        reinitialize(f, 2, false);
+        return f;
+    }
+};
+
 TEST_CASE_TEMPLATE("particles: advection, escapes, radii and reseeding give the same bits on 1, 2 and 3 threads", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
     constexpr int D = DimT::value;
-    const GridShape<D> g = test::unit_grid<D>(D == 2 ? 64 : 24);
-    CellField<D> phi0 = column_and_drop(g);
-    reinitialize(phi0, 2, false);
-    const FaceField<D> u = test::swirl<D>(g);
+    const ParticleScene<D> scene;
+    const CellField<D>& phi0 = scene.phi;
+    const FaceField<D>& u = scene.u;
     struct State {
         std::vector<Vec<D>> x;
         std::vector<Real> r, phi;
@@ -406,10 +416,9 @@ TEST_CASE_TEMPLATE("particles: advection, escapes, radii and reseeding give the 
 
 TEST_CASE_TEMPLATE("particles: advect_and_correct gives the bits of advect then correct, the air's particles used or not", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
     constexpr int D = DimT::value;
-    const GridShape<D> g = test::unit_grid<D>(D == 2 ? 64 : 24);
-    CellField<D> phi0 = column_and_drop(g);
-    reinitialize(phi0, 2, false);
-    const FaceField<D> u = test::swirl<D>(g);
+    const ParticleScene<D> scene;
+    const CellField<D>& phi0 = scene.phi;
+    const FaceField<D>& u = scene.u;
     for (const bool use_air : {true, false}) {
         ParticleLevelSet<D> apart{ParticleLevelSetParams{}}, fused{ParticleLevelSetParams{}};
         apart.seed(phi0);
@@ -431,10 +440,9 @@ TEST_CASE_TEMPLATE("particles: advect_and_correct gives the bits of advect then 
 
 TEST_CASE_TEMPLATE("particles: correct_and_adjust_radii gives the bits of correct then adjust_radii, with escapes and without", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
     constexpr int D = DimT::value;
-    const GridShape<D> g = test::unit_grid<D>(D == 2 ? 64 : 24);
-    CellField<D> phi0 = column_and_drop(g);
-    reinitialize(phi0, 2, false);
-    const FaceField<D> u = test::swirl<D>(g);
+    const ParticleScene<D> scene;
+    const CellField<D>& phi0 = scene.phi;
+    const FaceField<D>& u = scene.u;
     for (const bool use_air : {true, false}) {
         for (const Real dt : {0.0, 0.03}) {  // no move: nothing escapes; a cell or so: many do
             ParticleLevelSet<D> apart{ParticleLevelSetParams{}}, fused{ParticleLevelSetParams{}};
@@ -460,10 +468,10 @@ TEST_CASE_TEMPLATE("particles: correct_and_adjust_radii gives the bits of correc
 
 TEST_CASE_TEMPLATE("the particle correction gives the two-grid union's bits: phi+ and phi- from every escaped sphere, the smaller kept", DimT, std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
     constexpr int D = DimT::value;
-    const GridShape<D> g = test::unit_grid<D>(D == 2 ? 64 : 24);
-    CellField<D> phi = column_and_drop(g);
-    reinitialize(phi, 2, false);
-    const FaceField<D> u = test::swirl<D>(g);
+    const ParticleScene<D> scene;
+    const GridShape<D>& g = scene.g;
+    CellField<D> phi = scene.phi;
+    const FaceField<D>& u = scene.u;
     ParticleLevelSet<D> pls{ParticleLevelSetParams{}};
     pls.seed(phi);
     pls.advect(u, 0.05);  // a couple of cells: many particles end up on the wrong side
