@@ -2,6 +2,7 @@
 add_library(aquaform_sim3d STATIC
   marching_cubes.cpp
   obj_io.cpp
+  mesh_io.cpp
 )
 target_include_directories(aquaform_sim3d PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(aquaform_sim3d PUBLIC aquaform_core PRIVATE aq_warnings)
+target_link_libraries(aquaform_sim3d PUBLIC aquaform_core PRIVATE tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF aq_warnings)

@@ -21,6 +21,8 @@ add_library(aquaform_core STATIC
   volume_match.cpp
   liquid_solver.cpp
   simplex_mesh.cpp
+  mesh_query.cpp
+  mesh_sdf.cpp
   multigrid_levels.cpp
   multigrid_smooth.cpp
   smooth_kernels.cpp

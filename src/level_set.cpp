@@ -425,6 +425,24 @@ template <int D> void reinitialize(CellField<D>& phi, int n_rounds, bool high_or
     for_each_cell(g, [&](const IVec<D>& c, Index i) { phi[i] = padded(c + IVec<D>::Constant(k_pad)); });
 }
 
+template <int D> void extend_distance(CellField<D>& phi, const std::vector<char>& fixed, int n_rounds) {
+    const GridShape<D>& g = phi.shape;
+    const Index n = g.n_cells();
+    if (std::none_of(fixed.begin(), fixed.end(), [](char f) { return f != 0; })) return;
+    const Real big = std::numeric_limits<Real>::max() / 4;
+    std::vector<Real> d;
+    assign_large(d, size_t(n), big);
+    for (Index i = 0; i < n; ++i)
+        if (fixed[size_t(i)]) d[size_t(i)] = std::abs(phi[i]);
+    const std::vector<std::pair<int, int>> span = row_ranges(n, g.res[0], [&](Index i) { return !fixed[size_t(i)]; });
+    std::vector<int> changed(span.size(), -1);
+    for (int round = 0, sweep = 0; round < n_rounds; ++round)
+        for (int dirs = 0; dirs < DimTraits<D>::n_corners; ++dirs, ++sweep)
+            sweep_distance<D>(d, fixed, span, g.res, dirs, sweep, changed, g.h, big);
+    for (Index i = 0; i < n; ++i)
+        if (!fixed[size_t(i)]) phi[i] = phi[i] < 0 ? -d[size_t(i)] : d[size_t(i)];
+}
+
 template <int D> Vec<D> gradient(const CellField<D>& phi, const IVec<D>& c) {
     const GridShape<D>& g = phi.shape;
     Vec<D> grad;
@@ -502,6 +520,7 @@ template <int D> std::vector<Crossing<D>> interface_crossings(const CellField<D>
 
 #define AQ_INSTANTIATE(D)                                                    \
     template void reinitialize<D>(CellField<D>&, int, bool, Real);           \
+    template void extend_distance<D>(CellField<D>&, const std::vector<char>&, int); \
     template Vec<D> gradient<D>(const CellField<D>&, const IVec<D>&);        \
     template Real curvature<D>(const CellField<D>&, const IVec<D>&);         \
     template std::vector<Crossing<D>> interface_crossings<D>(const CellField<D>&);

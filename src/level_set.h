@@ -30,6 +30,11 @@ template <int D>
 void reinitialize(CellField<D>& phi, int n_rounds = 2, bool high_order = false,
                   Real band_cells = std::numeric_limits<Real>::infinity());
 
+// Fills |phi| of every cell not marked in `fixed` (one char a cell) with its distance from the
+// fixed cells' distances, by the same fast sweeping, keeping every cell's sign; the fixed cells
+// keep their values. For a signed distance known exactly near a surface (a mesh's, mesh_sdf.h).
+template <int D> void extend_distance(CellField<D>& phi, const std::vector<char>& fixed, int n_rounds = 2);
+
 // Central-difference gradient at a cell (one-sided at the domain edge).
 template <int D> Vec<D> gradient(const CellField<D>& phi, const IVec<D>& c);
 // Mean curvature div(grad phi / |grad phi|) at a cell centre, clamped to |kappa| <= 1/h

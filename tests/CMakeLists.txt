@@ -33,8 +33,9 @@ add_executable(aquaform_tests
   test_warm_start.cpp
   test_run_outputs.cpp
   test_shape_report.cpp
+  test_mesh_query.cpp
 )
-target_link_libraries(aquaform_tests PRIVATE aquaform_app aquaform_gui_model doctest::doctest aq_warnings)
+target_link_libraries(aquaform_tests PRIVATE aquaform_app aquaform_sim3d aquaform_gui_model doctest::doctest aq_warnings)
 target_compile_definitions(aquaform_tests PRIVATE
   AQ_EXE="$<TARGET_FILE:aquaform>"
   AQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
