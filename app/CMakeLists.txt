@@ -12,9 +12,10 @@ add_library(aquaform_app STATIC
   metrics_reader.cpp
   demo_pictures.cpp
   grid_limits.cpp
+  scene_meshes.cpp
 )
 target_include_directories(aquaform_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(aquaform_app PUBLIC AQ_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(aquaform_app PUBLIC AQ_VERSION="${PROJECT_VERSION}" AQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(aquaform_app PUBLIC aquaform_core aquaform_sim2d aquaform_sim3d nlohmann_json::nlohmann_json
                       PRIVATE aq_warnings)
 

@@ -64,6 +64,16 @@ constexpr const char* k_bubble_scene = R"aqjson({
   "time":    { "frames": 30, "fps": 30 }
 })aqjson";
 
+// The 3D column of scenes/dam_break_3d.json: the fs3d cases' scene.
+constexpr const char* k_dam_break_3d = R"aqjson({
+  "dim": 3,
+  "grid":   { "res": [64, 64, 64], "size": [1.0, 1.0, 1.0] },
+  "fluid":  { "model": "free_surface", "rho_liquid": 1000, "gravity": [0, -9.81, 0] },
+  "source": { "box": { "min": [0.0, 0.0, 0.0], "max": [0.25, 0.5, 1.0] } },
+  "time":   { "frames": 30, "fps": 30, "cfl": 1.0 },
+  "output": { "frames": true, "every": 1 }
+})aqjson";
+
 struct CaseSpec {
     std::string name;
     int dim;
@@ -83,8 +93,8 @@ const std::vector<CaseSpec>& cases() {
         {"tp2d_256", 2, 256, k_pool_scene, 0.1, 60, true, true},
         {"tp2d_512", 2, 512, k_pool_scene, 0.1, 60, false, true},
         {"bub2d_256", 2, 256, k_bubble_scene, 0.1, 60, true, true},
-        {"fs3d_64", 3, 64, k_demo_scene_3d, 0.1, 30, true, true},
-        {"fs3d_128", 3, 128, k_demo_scene_3d, 0.1, 30, false, true},
+        {"fs3d_64", 3, 64, k_dam_break_3d, 0.1, 30, true, true},
+        {"fs3d_128", 3, 128, k_dam_break_3d, 0.1, 30, false, true},
         {"fs3d_256", 3, 256, nullptr, 0, 0, false, false},
     };
     return list;

@@ -1,6 +1,8 @@
 // strip.png and iou.png of `aquaform demo` (demo_pictures.h).
 #include "demo_pictures.h"
 
+#include "mesh_io.h"
+#include "mesh_picture.h"
 #include "metrics_reader.h"
 #include "picture_strip.h"
 #include "plot.h"
@@ -30,16 +32,15 @@ namespace fs = std::filesystem;
 constexpr double k_nan = std::numeric_limits<double>::quiet_NaN();
 constexpr int k_strip_frame_px = 256;   // width of each frame in strip.png
 constexpr int k_strip_gap_px = 8;       // white between them
-constexpr double k_iou_goal = 0.92;     // issue #4's acceptance goal for the demo
 const double k_strip_times[] = {0.3, 1.0, 2.5};  // s; between the first and the last frame
 
 struct Frame {
-    int n = 0;  // frames/NNNN.png
+    int n = 0;  // frames/NNNN.png or NNNN.obj
     std::string path;
     double t = k_nan;
 };
 
-// frames/NNNN.png, by number; hidden temporaries (".0001.tmp.png") do not match.
+// frames/NNNN.png (2D) or NNNN.obj (3D), by number; hidden temporaries (".0001.tmp.png") do not match.
 std::vector<Frame> list_frames(const std::string& dir) {
     const std::string folder = dir + "/frames";
     std::error_code ec;
@@ -48,13 +49,13 @@ std::vector<Frame> list_frames(const std::string& dir) {
     std::vector<Frame> frames;
     for (const fs::directory_entry& e : fs::directory_iterator(folder, ec)) {
         const std::string name = e.path().filename().string();
-        if (name.size() != 8 || name.substr(4) != ".png" ||
+        if (name.size() != 8 || (name.substr(4) != ".png" && name.substr(4) != ".obj") ||
             !std::all_of(name.begin(), name.begin() + 4, [](unsigned char c) { return std::isdigit(c); }))
             continue;
         frames.push_back(Frame{std::stoi(name.substr(0, 4)), e.path().string(), k_nan});
     }
     if (ec) throw std::runtime_error("demo pictures: cannot list '" + folder + "': " + ec.message());
-    if (frames.empty()) throw std::runtime_error("demo pictures: no frames (NNNN.png) in '" + folder + "'");
+    if (frames.empty()) throw std::runtime_error("demo pictures: no frames (NNNN.png or NNNN.obj) in '" + folder + "'");
     std::sort(frames.begin(), frames.end(), [](const Frame& a, const Frame& b) { return a.n < b.n; });
     return frames;
 }
@@ -110,11 +111,49 @@ std::vector<size_t> strip_frames(const std::vector<Frame>& frames) {
     return picked;
 }
 
+// The domain's size from scene.json's grid.size (3D pictures frame it); (1, 1, 1) without one.
+Vec<3> scene_domain(const std::string& dir) {
+    Vec<3> size = Vec<3>::Ones();
+    std::ifstream in(dir + "/scene.json", std::ios::binary);
+    if (!in) return size;
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const nlohmann::json j = nlohmann::json::parse(ss.str(), nullptr, false);
+    if (j.is_discarded() || !j.is_object() || !j.contains("grid") || !j["grid"].is_object()) return size;
+    const nlohmann::json& g = j["grid"];
+    if (g.contains("size") && g["size"].is_array() && g["size"].size() == 3)
+        for (int a = 0; a < 3; ++a)
+            if (g["size"][size_t(a)].is_number()) size[a] = g["size"][size_t(a)].get<double>();
+    return size;
+}
+
+// A frame as a picture: the PNG itself (2D), or the OBJ drawn from the fixed camera with the
+// run's target.obj over it when there is one (3D).
+cv::Mat frame_picture(const Frame& f, const std::string& dir) {
+    if (fs::path(f.path).extension() == ".png") return cv::imread(f.path, cv::IMREAD_COLOR);
+    try {
+        sim3d::MeshView view;
+        view.domain = scene_domain(dir);
+        const std::string target_path = dir + "/target.obj";
+        std::error_code ec;
+        SimplexMesh<3> target;
+        const bool has_target = fs::is_regular_file(target_path, ec);
+        if (has_target) target = sim3d::load_mesh(target_path);
+        return sim3d::render_meshes(sim3d::load_mesh(f.path), has_target ? &target : nullptr, view);
+    } catch (const sim3d::MeshFileError& e) {
+        if (std::string(e.what()).find("no faces") != std::string::npos ||
+            std::string(e.what()).find("no vertices") != std::string::npos)
+            return sim3d::render_meshes(SimplexMesh<3>(), nullptr, sim3d::MeshView{});  // no liquid left
+        throw std::runtime_error(std::string("demo pictures: ") + e.what());
+    }
+}
+
 void write_strip(const std::string& path, const std::vector<Frame>& frames, const MetricsColumns& metrics) {
+    const std::string dir = fs::path(path).parent_path().string();
     std::vector<cv::Mat> parts;
     for (size_t k : strip_frames(frames)) {
         const Frame& f = frames[k];
-        cv::Mat img = cv::imread(f.path, cv::IMREAD_COLOR);
+        cv::Mat img = frame_picture(f, dir.empty() ? "." : dir);
         if (img.empty()) throw std::runtime_error("demo pictures: cannot read the frame '" + f.path + "'");
         const int h = std::max(1, int(std::lround(double(img.rows) * k_strip_frame_px / img.cols)));
         cv::resize(img, img, cv::Size(k_strip_frame_px, h), 0, 0,
@@ -132,7 +171,7 @@ void write_strip(const std::string& path, const std::vector<Frame>& frames, cons
 }
 
 void write_iou(const std::string& path, const std::string& metrics_path, const std::vector<Frame>& frames,
-               const MetricsColumns& metrics) {
+               const MetricsColumns& metrics, const std::string& title, double goal_iou) {
     double t_end = frames.back().t;
     bool any = false;
     for (size_t k = 0; k < metrics.t.size(); ++k) {
@@ -150,17 +189,19 @@ void write_iou(const std::string& path, const std::string& metrics_path, const s
     iou.color = sim2d::plot_color(0);
     // The goal as dashes: NaN between the pairs of points breaks the line.
     sim2d::PlotSeries goal;
-    goal.label = "issue #4 goal 0.92";
+    char goal_label[32];
+    std::snprintf(goal_label, sizeof goal_label, "goal %.2f", goal_iou);
+    goal.label = goal_label;
     goal.color = sim2d::plot_color(3);
     constexpr int dashes = 40;
     const double d = t_end / (2 * dashes - 1);
     for (int k = 0; k < dashes; ++k) {
         goal.x.insert(goal.x.end(), {2 * k * d, (2 * k + 1) * d, k_nan});
-        goal.y.insert(goal.y.end(), {k_iou_goal, k_iou_goal, k_nan});
+        goal.y.insert(goal.y.end(), {goal_iou, goal_iou, k_nan});
     }
 
     sim2d::PlotSpec spec;
-    spec.title = "2007 -> CASA: IoU with the target";
+    spec.title = title;
     spec.x_label = "t [s]";
     spec.y_label = "IoU";
     spec.x_range = sim2d::PlotRange{0.0, t_end};
@@ -175,7 +216,7 @@ void write_iou(const std::string& path, const std::string& metrics_path, const s
 
 }  // namespace
 
-void write_demo_pictures(const std::string& dir) {
+void write_demo_pictures(const std::string& dir, const std::string& title, double goal_iou) {
     const std::string metrics_path = dir + "/metrics.csv";
     std::error_code ec;
     if (!fs::is_regular_file(metrics_path, ec))
@@ -185,7 +226,7 @@ void write_demo_pictures(const std::string& dir) {
     std::vector<Frame> frames = list_frames(dir);
     set_frame_times(frames, dir, metrics);
     write_strip(dir + "/strip.png", frames, metrics);
-    write_iou(dir + "/iou.png", metrics_path, frames, metrics);
+    write_iou(dir + "/iou.png", metrics_path, frames, metrics, title, goal_iou);
 }
 
 }  // namespace aq::app

@@ -1,6 +1,6 @@
 // The demo scenes, embedded so that `aquaform demo` runs from any folder; the same text as
 // scenes/casa_2d.json (the first paper's Figure 5: "2007" flows into "CASA") and
-// scenes/dam_break_3d.json (tests/test_scene.cpp checks it).
+// scenes/spot_3d.json (a liquid sphere flows into Spot; tests/test_scene.cpp checks both).
 #pragma once
 
 namespace aq::app {
@@ -19,15 +19,18 @@ constexpr const char* k_demo_scene_2d = R"aqjson({
 }
 )aqjson";
 
-constexpr const char* k_demo_name_3d = "dam_break_3d";
+constexpr const char* k_demo_name_3d = "spot_3d";
 constexpr const char* k_demo_scene_3d = R"aqjson({
   "dim": 3,
-  "grid":   { "res": [64, 64, 64], "size": [1.0, 1.0, 1.0] },
-  "fluid":  { "model": "free_surface", "rho_liquid": 1000, "gravity": [0, -9.81, 0] },
-  "source": { "box": { "min": [0.0, 0.0, 0.0], "max": [0.25, 0.5, 1.0] } },
-  "time":   { "frames": 30, "fps": 30, "cfl": 1.0 },
-  "output": { "frames": true, "every": 1 }
+  "grid":    { "res": [96, 96, 96], "size": [1.0, 1.0, 1.0] },
+  "fluid":   { "model": "free_surface", "rho_liquid": 1000, "gravity": [0, 0, 0] },
+  "source":  { "sphere": { "center": [0.5, 0.5, 0.5], "radius": 0.25 } },
+  "target":  { "mesh": "../meshes/spot.obj", "fit": "contain", "margin": 0.1 },
+  "control": { "method": "jump", "match_volume": "source" },
+  "time":    { "frames": 60, "fps": 30 }
 }
 )aqjson";
+// The 3D demo's mesh path is relative to the scenes folder of the source tree it was built from.
+inline const char* demo_base_dir_3d() { return AQ_SOURCE_DIR "/scenes"; }
 
 }  // namespace aq::app

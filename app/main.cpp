@@ -127,7 +127,7 @@ int main(int argc, char** argv) {
                            ->check(CLI::Range(0.0, 255.0));
     sdf->add_flag("--invert", sdf_opts.invert, "Dark pixels are inside");
 
-    CLI::App* demo = app.add_subcommand("demo", "Run the built-in demo headless: \"2007\" flows into \"CASA\" (2D)");
+    CLI::App* demo = app.add_subcommand("demo", "Run the built-in demo headless: \"2007\" flows into \"CASA\" (2D), or a sphere into Spot the cow (--dim 3)");
     std::string demo_out;
     int demo_dim = 2;
     demo->add_option("--out", demo_out, "Output folder (default: out/<demo name>)");
@@ -191,17 +191,16 @@ int main(int argc, char** argv) {
         }
         if (*demo) {
             const bool three = demo_dim == 3;
-            const SceneConfig scene =
-                load_scene_text(three ? k_demo_scene_3d : k_demo_scene_2d, three ? k_demo_name_3d : k_demo_name_2d);
+            const SceneConfig scene = three ? load_scene_text(k_demo_scene_3d, k_demo_name_3d, {}, demo_base_dir_3d())
+                                            : load_scene_text(k_demo_scene_2d, k_demo_name_2d);
             const RunOptions options = run_options(scene, demo_out, false);
             const int code = run_scene(scene, options);
             if (code != 0) return code;
             std::printf("aquaform demo: frames in %s/frames\n", options.out_dir.c_str());
-            if (!three) {
-                write_demo_pictures(options.out_dir);
-                std::printf("aquaform demo: strip in %s/strip.png, IoU curve in %s/iou.png\n", options.out_dir.c_str(),
-                            options.out_dir.c_str());
-            }
+            write_demo_pictures(options.out_dir, three ? "sphere -> Spot: IoU with the target" : "2007 -> CASA: IoU with the target",
+                                three ? 0.85 : 0.92);
+            std::printf("aquaform demo: strip in %s/strip.png, IoU curve in %s/iou.png\n", options.out_dir.c_str(),
+                        options.out_dir.c_str());
             return 0;
         }
 #ifdef AQ_HAVE_GUI

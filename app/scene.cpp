@@ -2,6 +2,7 @@
 #include "scene.h"
 
 #include "json_reader.h"
+#include "scene_meshes.h"
 #include "scene_pictures.h"
 
 #include <unistd.h>
@@ -59,14 +60,20 @@ template <int D>
 SceneItem<D> parse_shape_item(const std::string& origin, const std::string& base_dir, const Json& item,
                               const std::string& path) {
     if (item.is_object()) {
-        if (item.contains("mesh"))
-            throw InputError(origin + ": key '" + path + ".mesh': mesh items are not supported yet (3D mesh targets "
-                                                         "come with a later issue); use box, sphere, ellipsoid or pool");
+        if (item.contains("mesh")) {
+            for (const auto& other : k_kinds)
+                if (item.contains(other))
+                    throw InputError(origin + ": key '" + path + "': has both 'mesh' and '" + other +
+                                     "'; use a list for several shapes");
+            SceneItem<D> s;
+            s.mesh = parse_mesh_item(origin, base_dir, item, path, s.subtract);
+            return s;
+        }
         for (const auto& kind : k_picture_kinds) {
             if (!item.contains(kind)) continue;
             if (D != 2)
                 throw InputError(origin + ": key '" + path + "." + kind + "': " + kind +
-                                 " items are 2D; in 3D use box, sphere, ellipsoid or pool");
+                                 " items are 2D; in 3D use mesh, box, sphere, ellipsoid or pool");
             for (const auto& other : k_kinds)
                 if (item.contains(other))
                     throw InputError(origin + ": key '" + path + "': has both '" + kind + "' and '" + other +
@@ -84,7 +91,7 @@ SceneItem<D> parse_shape_item(const std::string& origin, const std::string& base
         if (item.contains(kind)) present.push_back(kind);
     if (present.size() != 1)
         throw InputError(origin + ": key '" + path + "' = " + brief(item) +
-                         ": expected exactly one of box, sphere, ellipsoid, pool (plus \"subtract\"); "
+                         ": expected exactly one of box, sphere, ellipsoid, pool, mesh" + std::string(D == 2 ? ", image, text, sketch" : "") + " (plus \"subtract\"); "
                          "use a list for several shapes");
     SceneItem<D> s;
     s.subtract = r.boolean("subtract", false);
@@ -141,8 +148,8 @@ std::vector<SceneItem<D>> parse_shapes(const std::string& origin, const std::str
 
 template <int D> Json shape_json(const SceneItem<D>& s) {
     Json item;
-    if (s.picture) {
-        item = picture_json(*s.picture);
+    if (s.picture || s.mesh) {
+        item = s.picture ? picture_json(*s.picture) : mesh_item_json(*s.mesh);
         if (s.subtract) item["subtract"] = true;
         return item;
     }
@@ -507,11 +514,12 @@ SceneConfig load_scene(const std::string& path, const std::vector<std::string>& 
     return parse_scene(json, path, p.stem().string(), base);
 }
 
-SceneConfig load_scene_text(const std::string& text, const std::string& name, const std::vector<std::string>& sets) {
+SceneConfig load_scene_text(const std::string& text, const std::string& name, const std::vector<std::string>& sets,
+                            const std::string& base_dir) {
     const std::string origin = "<built-in scene " + name + ">";
     Json json = parse_json_text(text, origin);
     apply_overrides(json, sets, origin);
-    return parse_scene(json, origin, name, ".");
+    return parse_scene(json, origin, name, base_dir);
 }
 
 double estimate_memory_bytes(const SceneConfig& scene) {

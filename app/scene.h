@@ -50,10 +50,19 @@ struct PictureItem {
     sim2d::TextSpec text;
 };
 
-// One item of a source or target list: an analytic shape, or (with `picture`) a picture whose
-// Shape part carries only `subtract`.
+// A mesh item (SPEC §4): a triangle mesh file in 3D, closed OBJ polylines in 2D.
+struct MeshItem {
+    enum class Fit { Contain, None };  // contain: scaled and centred in the domain; none: metres as they are
+    std::string path;                  // absolute once parsed
+    Fit fit = Fit::Contain;
+    double margin = 0.1;               // contain: a fraction of the domain on each side
+};
+
+// One item of a source or target list: an analytic shape, or (with `picture` or `mesh`) a
+// picture or mesh whose Shape part carries only `subtract`.
 template <int D> struct SceneItem : Shape<D> {
     std::optional<PictureItem> picture;
+    std::optional<MeshItem> mesh;
 };
 
 // What depends on the dimension; only the part of SceneConfig::dim is filled.
@@ -103,9 +112,9 @@ SceneConfig parse_scene(const Json& scene, const std::string& origin, const std:
 
 // read_scene_file + apply_overrides + parse_scene, naming the scene after the file's stem.
 SceneConfig load_scene(const std::string& path, const std::vector<std::string>& sets = {});
-// The same for scene text (the embedded demo), named `name`.
+// The same for scene text (the embedded demo), named `name`; relative files resolve against base_dir.
 SceneConfig load_scene_text(const std::string& text, const std::string& name,
-                            const std::vector<std::string>& sets = {});
+                            const std::vector<std::string>& sets = {}, const std::string& base_dir = ".");
 
 // Settings that are valid but known to misbehave, one line each, for the run to print as warnings.
 std::vector<std::string> scene_warnings(const SceneConfig& scene);

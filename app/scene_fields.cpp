@@ -3,7 +3,10 @@
 
 #include "air_pockets.h"
 #include "level_set.h"
+#include "mesh_query.h"
+#include "mesh_sdf.h"
 #include "overlap.h"
+#include "scene_meshes.h"
 #include "volume_match.h"
 
 #include <algorithm>
@@ -26,18 +29,24 @@ template <int D> bool has_inside(const CellField<D>& phi) {
 }  // namespace
 
 template <int D>
-CellField<D> items_sdf(const SceneConfig& scene, const std::vector<SceneItem<D>>& items, const std::string& key) {
+CellField<D> items_sdf(const SceneConfig& scene, const std::vector<SceneItem<D>>& items, const std::string& key,
+                       std::vector<std::string>* warnings) {
     const GridShape<D> grid = scene.grid<D>();
     CellField<D> phi(grid, std::numeric_limits<Real>::infinity());
     for (size_t n = 0; n < items.size(); ++n) {
         const SceneItem<D>& item = items[n];
         CellField<D> f;
-        if (item.picture) {
+        const std::string path = items.size() > 1 ? key + "[" + std::to_string(n) + "]" : key;
+        if (item.mesh) {
+            std::vector<std::string> said;
+            const MeshQuery<D> query(load_item_mesh<D>(scene, *item.mesh, path + ".mesh", said));
+            if (warnings) warnings->insert(warnings->end(), said.begin(), said.end());
+            f = mesh_sdf(query, grid);
+        } else if (item.picture) {
             if constexpr (D == 2) {
                 try {
                     f = picture_sdf(*item.picture, grid);
                 } catch (const sim2d::TargetImageError& e) {
-                    const std::string path = items.size() > 1 ? key + "[" + std::to_string(n) + "]" : key;
                     throw InputError(scene.file + ": key '" + path + "': " + e.what());
                 }
             }
@@ -58,12 +67,12 @@ template <int D> ControlSetup<D> control_setup(const SceneConfig& scene) {
     const ControlParams& c = scene.control;
     const bool bubbles = c.phase == ControlPhase::Air;
     ControlSetup<D> s;
-    s.liquid = items_sdf<D>(scene, part.source, "source");
+    s.liquid = items_sdf<D>(scene, part.source, "source", &s.warnings);
     if (!has_inside(s.liquid))
         throw InputError(scene.file + ": key 'source': the shapes hold no liquid inside the domain [0, size]; "
                                       "move them inside the grid");
     if (part.target.empty()) return s;
-    s.target = items_sdf<D>(scene, part.target, "target");
+    s.target = items_sdf<D>(scene, part.target, "target", &s.warnings);
     if (!has_inside(*s.target))
         throw InputError(scene.file + ": key 'target': the shapes cover no cell of the domain [0, size]");
     // The controlled phase's volume: the liquid, or the enclosed air of bubble mode (SPEC §3).
@@ -103,8 +112,10 @@ template <int D> CellField<D> levelled_target(const CellField<D>& target, Real v
 
 template CellField<2> levelled_target<2>(const CellField<2>&, Real);
 template CellField<3> levelled_target<3>(const CellField<3>&, Real);
-template CellField<2> items_sdf<2>(const SceneConfig&, const std::vector<SceneItem<2>>&, const std::string&);
-template CellField<3> items_sdf<3>(const SceneConfig&, const std::vector<SceneItem<3>>&, const std::string&);
+template CellField<2> items_sdf<2>(const SceneConfig&, const std::vector<SceneItem<2>>&, const std::string&,
+                                   std::vector<std::string>*);
+template CellField<3> items_sdf<3>(const SceneConfig&, const std::vector<SceneItem<3>>&, const std::string&,
+                                   std::vector<std::string>*);
 template ControlSetup<2> control_setup<2>(const SceneConfig&);
 template ControlSetup<3> control_setup<3>(const SceneConfig&);
 

@@ -6,10 +6,12 @@
 namespace aq::app {
 
 // The union of the items in order, each subtracted one cut away (as shapes_sdf does), in metres,
-// negative inside. Picture items go through sim2d (SPEC §4); their errors become InputErrors
-// that name `key` ("source" or "target") and the file.
+// negative inside. Picture items go through sim2d (SPEC §4), mesh items through mesh_sdf (exact
+// near the surface, inside by the winding number); their errors become InputErrors that name
+// `key` ("source" or "target") and the file, and what is odd about a mesh (holes, non-manifold
+// edges) is appended to `warnings` when given.
 template <int D> CellField<D> items_sdf(const SceneConfig& scene, const std::vector<SceneItem<D>>& items,
-                                        const std::string& key);
+                                        const std::string& key, std::vector<std::string>* warnings = nullptr);
 
 // What the control starts from: the liquid (its source possibly scaled to the target's volume),
 // the target as given (for the metrics) and the target the control acts towards.
@@ -18,6 +20,7 @@ template <int D> struct ControlSetup {
     std::optional<CellField<D>> target, control_target;
     Real controlled_volume = 0;        // liquid volume, or the enclosed air's in bubble mode
     Real target_volume = 0;
+    std::vector<std::string> warnings;  // about the meshes read (scene_meshes.h mesh_warnings)
     Real volume_ratio() const { return target_volume > 0 ? controlled_volume / target_volume : 0; }
 };
 

@@ -55,6 +55,7 @@ Session<D>::Session(const SceneConfig& scene)
     : scene_(checked(scene)), solver_(scene_.grid<D>(), solver_params<D>(scene_)) {
     const auto t0 = Clock::now();
     ControlSetup<D> setup = control_setup<D>(scene_);
+    mesh_warnings_ = setup.warnings;
     if (setup.target) {  // first: the control decides how the liquid's distances are computed
         solver_.set_target(*setup.target);
         solver_.set_control_target(*setup.control_target);
@@ -70,12 +71,12 @@ Session<D>::Session(const SceneConfig& scene)
 // the controlled phase is the air, whose pieces the liquid's say nothing of.
 template <int D> void Session<D>::update_limits() {
     limits_ = ShapeLimits();
-    warnings_.clear();
+    warnings_ = mesh_warnings_;
     const CellField<D>* target = solver_.control_target();
     if (!target || scene_.control.method == ControlMethod::None) return;
     const bool air = scene_.control.phase == ControlPhase::Air;
     limits_ = shape_limits<D>(*target, air ? nullptr : &solver_.phi());
-    warnings_ = limit_warnings(limits_, scene_.file + ": target");
+    for (const std::string& w : limit_warnings(limits_, scene_.file + ": target")) warnings_.push_back(w);
 }
 
 template <int D> bool Session<D>::step() {
@@ -143,6 +144,12 @@ template <int D> void Session<D>::write_final(const std::string& dir) const {
         sim2d::write_mask_png(dir + "/final_liquid.png", solver_.phi());
     else
         sim3d::write_obj(dir + "/final_liquid.obj", sim3d::marching_cubes(solver_.phi()));
+}
+
+// 3D: the target's surface as the grid holds it, DIR/target.obj, for pictures and viewers.
+template <int D> void Session<D>::write_start(const std::string& dir) const {
+    if constexpr (D == 3)
+        if (const CellField<D>* target = solver_.target()) sim3d::write_obj(dir + "/target.obj", sim3d::marching_cubes(*target));
 }
 
 template class Session<2>;
@@ -253,6 +260,7 @@ template <int D> int run_dim(const SceneConfig& scene, const RunOptions& options
     if (scene.output.frames) make_dirs(dir + "/frames");
     if (scene.output.masks) make_dirs(dir + "/masks");
     write_text_atomic(dir + "/scene.json", scene_to_string(scene));
+    session.write_start(dir);
 
     RunInfo info;
     info.name = scene.name;

@@ -52,6 +52,7 @@ public:
     // state; the folders must exist. Throws std::runtime_error when a file cannot be written.
     void write_frame(const std::string& dir, int n) const;
     // DIR/final_liquid.png (mask) or DIR/final_liquid.obj.
+    void write_start(const std::string& dir) const;
     void write_final(const std::string& dir) const;
 
 private:
@@ -64,6 +65,7 @@ private:
     double volume_ratio_ = 0;
     ShapeLimits limits_;
     std::vector<std::string> warnings_;
+    std::vector<std::string> mesh_warnings_;  // about the scene's mesh files, said once
 };
 
 // SPEC §3 under gravity: when the jump gain is below 2 rho g H / h, one line saying how far the

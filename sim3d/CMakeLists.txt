@@ -3,6 +3,8 @@ add_library(aquaform_sim3d STATIC
   marching_cubes.cpp
   obj_io.cpp
   mesh_io.cpp
+  mesh_picture.cpp
 )
 target_include_directories(aquaform_sim3d PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(aquaform_sim3d PUBLIC aquaform_core PRIVATE tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF aq_warnings)
+target_include_directories(aquaform_sim3d SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(aquaform_sim3d PUBLIC aquaform_core ${OpenCV_LIBS} PRIVATE tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF aq_warnings)

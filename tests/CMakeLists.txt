@@ -36,9 +36,8 @@ add_executable(aquaform_tests
   test_mesh_query.cpp
 )
 target_link_libraries(aquaform_tests PRIVATE aquaform_app aquaform_sim3d aquaform_gui_model doctest::doctest aq_warnings)
-target_compile_definitions(aquaform_tests PRIVATE
-  AQ_EXE="$<TARGET_FILE:aquaform>"
-  AQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# AQ_SOURCE_DIR comes with aquaform_app.
+target_compile_definitions(aquaform_tests PRIVATE AQ_EXE="$<TARGET_FILE:aquaform>")
 add_dependencies(aquaform_tests aquaform)
 
 include(doctest)

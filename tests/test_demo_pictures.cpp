@@ -74,7 +74,7 @@ int count_near(const cv::Mat& img, const cv::Scalar& bgr, int tolerance) {
 
 std::string runtime_error_of(const std::string& dir) {
     try {
-        aq::app::write_demo_pictures(dir);
+        aq::app::write_demo_pictures(dir, "2007 -> CASA: IoU with the target", 0.92);
     } catch (const std::runtime_error& e) {
         return e.what();
     }
@@ -89,7 +89,7 @@ TEST_CASE("demo pictures: strip.png shows five labelled frames and iou.png the I
     TempDir tmp;
     const std::string dir = tmp / "run";
     fake_run(dir);
-    aq::app::write_demo_pictures(dir);
+    aq::app::write_demo_pictures(dir, "2007 -> CASA: IoU with the target", 0.92);
 
     const cv::Mat strip = cv::imread(dir + "/strip.png", cv::IMREAD_COLOR);
     REQUIRE(!strip.empty());
@@ -124,7 +124,7 @@ TEST_CASE("demo pictures: frame times come from scene.json, and a frame picked t
     fake_run(dir);
     // 30 fps, every frame: frame n at n / 30 s, so 1 s and 2.5 s both pick the last frame.
     std::ofstream(dir + "/scene.json") << R"({"time": {"frames": 30, "fps": 30}, "output": {"every": 1}})";
-    aq::app::write_demo_pictures(dir);
+    aq::app::write_demo_pictures(dir, "2007 -> CASA: IoU with the target", 0.92);
     const cv::Mat strip = cv::imread(dir + "/strip.png", cv::IMREAD_COLOR);
     REQUIRE(!strip.empty());
     const int tile = 256;

@@ -114,7 +114,8 @@ TEST_CASE("scene: a three-entry grid.res means 3D, and shapes read three coordin
 
 TEST_CASE("scene: the shipped scenes parse and survive the resolved round trip") {
     for (const char* name : {"dam_break_2d", "dam_break_3d", "drop_in_pool_2d", "zalesak_2d", "single_vortex_2d",
-                             "casa_2d", "star_2d", "star_gravity_2d", "bubbles_heart_2d", "compare_2d", "sketch_2d"}) {
+                             "casa_2d", "star_2d", "star_gravity_2d", "bubbles_heart_2d", "compare_2d", "sketch_2d", "dots_2d",
+                             "spot_3d"}) {
         CAPTURE(name);
         const SceneConfig c = load_scene(std::string(AQ_SOURCE_DIR) + "/scenes/" + name + ".json");
         CHECK(c.name == name);
@@ -140,10 +141,11 @@ TEST_CASE("scene: the shipped scenes parse and survive the resolved round trip")
 TEST_CASE("scene: the embedded demo scenes are the files in scenes/") {
     for (int dim : {2, 3}) {
         CAPTURE(dim);
-        const std::string file = std::string(AQ_SOURCE_DIR) + (dim == 2 ? "/scenes/casa_2d.json" : "/scenes/dam_break_3d.json");
+        const std::string file = std::string(AQ_SOURCE_DIR) + (dim == 2 ? "/scenes/casa_2d.json" : "/scenes/spot_3d.json");
         CHECK(Json::parse(dim == 2 ? k_demo_scene_2d : k_demo_scene_3d) == Json::parse(read_text(file)));
         const SceneConfig c = load_scene_text(dim == 2 ? k_demo_scene_2d : k_demo_scene_3d,
-                                              dim == 2 ? k_demo_name_2d : k_demo_name_3d);
+                                              dim == 2 ? k_demo_name_2d : k_demo_name_3d, {},
+                                              dim == 2 ? "." : std::string(AQ_SOURCE_DIR) + "/scenes");
         CHECK(scene_to_json(c) == scene_to_json(load_scene(file)));
     }
 }
