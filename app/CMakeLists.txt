@@ -13,6 +13,7 @@ add_library(aquaform_app STATIC
   demo_pictures.cpp
   grid_limits.cpp
   scene_meshes.cpp
+  mesh_check_command.cpp
 )
 target_include_directories(aquaform_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(aquaform_app PUBLIC AQ_VERSION="${PROJECT_VERSION}" AQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

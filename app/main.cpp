@@ -3,6 +3,8 @@
 #include "compare_command.h"
 #include "demo_pictures.h"
 #include "demo_scene.h"
+#include "mesh_check_command.h"
+#include <iostream>
 #include "sdf_command.h"
 #include "liquid_solver.h"
 #include "scene.h"
@@ -116,16 +118,23 @@ int main(int argc, char** argv) {
     compare->add_flag("--quiet", cmp.quiet, "No progress lines: only the table on stdout");
     compare->add_option("--threads", threads, "Number of OpenMP threads")->check(CLI::Range(1, 4096));
 
-    CLI::App* sdf = app.add_subcommand("sdf", "Signed distance of an image on a grid: inside area, range, a picture");
+    CLI::App* sdf = app.add_subcommand("sdf", "Signed distance of an image or a mesh on a grid: inside area or volume, range, a picture");
     SdfOptions sdf_opts;
     double sdf_threshold = -1;
-    sdf->add_option("INPUT", sdf_opts.input, "Image (PNG, JPG or BMP)")->required();
-    sdf->add_option("--res", sdf_opts.res, "Cells along the image's longest side")->required()->check(CLI::Range(2, 1 << 15));
-    sdf->add_option("--out", sdf_opts.out, "Write a picture of the signed distance (PNG)");
-    sdf->add_flag("--json", sdf_opts.json, "Print {inside_area, res, h, min, max} as JSON (pixels)");
+    sdf->add_option("INPUT", sdf_opts.input, "Image (PNG, JPG or BMP) or 3D mesh (.obj, .gltf, .glb)")->required();
+    sdf->add_option("--res", sdf_opts.res, "Cells along the image's or mesh box's longest side")->required()->check(CLI::Range(2, 1 << 15));
+    sdf->add_option("--out", sdf_opts.out, "Write a picture of the signed distance (PNG; three middle slices for a mesh)");
+    sdf->add_flag("--json", sdf_opts.json, "Print {inside_area | inside_volume, res, h, min, max, ...} as JSON (pixels or the mesh's units)");
     CLI::Option* thr = sdf->add_option("--threshold", sdf_threshold, "Grey level 0..255 of the edge (default: Otsu)")
                            ->check(CLI::Range(0.0, 255.0));
     sdf->add_flag("--invert", sdf_opts.invert, "Dark pixels are inside");
+
+    CLI::App* mesh_check = app.add_subcommand("mesh-check", "A mesh file's vertices, faces, holes, non-manifold and "
+                                                            "misoriented edges, degenerate faces and volume");
+    std::string mesh_check_path;
+    bool mesh_check_json = false;
+    mesh_check->add_option("MESH", mesh_check_path, "Mesh file (.obj, .gltf, .glb; an OBJ of 'l' lines is 2D)")->required();
+    mesh_check->add_flag("--json", mesh_check_json, "Print the counts as JSON (INTERFACE.md)");
 
     CLI::App* demo = app.add_subcommand("demo", "Run the built-in demo headless: \"2007\" flows into \"CASA\" (2D), or a sphere into Spot the cow (--dim 3)");
     std::string demo_out;
@@ -189,6 +198,7 @@ int main(int argc, char** argv) {
             if (*thr) sdf_opts.threshold = sdf_threshold;
             return run_sdf(sdf_opts);
         }
+        if (*mesh_check) return run_mesh_check(mesh_check_path, mesh_check_json, std::cout);
         if (*demo) {
             const bool three = demo_dim == 3;
             const SceneConfig scene = three ? load_scene_text(k_demo_scene_3d, k_demo_name_3d, {}, demo_base_dir_3d())

@@ -1,9 +1,15 @@
 // `aquaform sdf`: an image's signed distance on a grid around it, with its numbers and a picture
-// (INTERFACE.md "Commands"; the pipeline is SPEC §4's, in sim2d/target_image.h).
+// (INTERFACE.md "Commands"; the pipeline is SPEC §4's, in sim2d/target_image.h), or a 3D mesh's
+// (src/mesh_sdf.h) with its three middle slices.
 #include "sdf_command.h"
 
 #include "frame_image.h"
 #include "grid_limits.h"
+#include "mesh_io.h"
+#include "mesh_query.h"
+#include "mesh_sdf.h"
+#include "picture_strip.h"
+#include "scene_meshes.h"
 
 #include "atomic_file.h"
 #include "level_set.h"
@@ -84,6 +90,101 @@ cv::Mat sdf_picture(const CellField<2>& phi, Real lo, Real hi) {
     return image;
 }
 
+// Writes a picture atomically as a PNG, creating its folder; a failure is a ResourceError.
+void write_picture(const std::string& path, const cv::Mat& picture) {
+    const fs::path parent = fs::path(path).parent_path();
+    if (!parent.empty()) make_dirs(parent.string());
+    try {
+        write_atomically(path, [&](const std::string& tmp) { return cv::imwrite(tmp, picture); });
+    } catch (const std::runtime_error& e) {
+        throw ResourceError(e.what());
+    }
+}
+
+SimplexMesh<3> read_mesh(const std::string& path) {
+    try {
+        return sim3d::load_mesh(path);
+    } catch (const sim3d::MeshFileError& e) {
+        throw InputError(e.what());
+    }
+}
+
+// The plane through the middle cell across `axis` of a 3D field, as a 2D field whose x and y
+// are the other two axes (x, y for z; z, y for x; x, z for y), so each slice reads upright.
+CellField<2> mid_slice(const CellField<3>& phi, int axis) {
+    const GridShape<3>& g = phi.shape;
+    const int u = axis == 0 ? 2 : 0, v = axis == 1 ? 2 : 1;
+    CellField<2> out(GridShape<2>(IVec<2>(g.res[u], g.res[v]), g.h));
+    const int mid = g.res[axis] / 2;
+    for_each_cell(out.shape, [&](const IVec<2>& c, Index i) {
+        IVec<3> q;
+        q[axis] = mid;
+        q[u] = c[0];
+        q[v] = c[1];
+        out[i] = phi(q);
+    });
+    return out;
+}
+
+// `aquaform sdf MESH`: a 3D mesh's distance on res cells along its box's longest side, with
+// three cells to spare on every side.
+int run_mesh_sdf(const SdfOptions& options, std::ostream& out) {
+    const SimplexMesh<3> mesh = read_mesh(options.input);
+    const MeshQuery<3> query(mesh);
+    const Vec<3> lo = query.box_min(), hi = query.box_max();
+    const Real h = (hi - lo).maxCoeff() / options.res;
+    if (!(h > 0)) throw InputError(options.input + ": the mesh has no extent (all its vertices coincide)");
+    constexpr int pad = 3;
+    const IVec<3> res = (((hi - lo) / h).array().ceil().cast<int>() + 2 * pad).max(1);
+    constexpr Index max_cells = Index(1) << 27;  // ~100 bytes a cell on the way: ~13 GB
+    const Index cells = Index(res[0]) * res[1] * res[2];
+    if (cells > max_cells)
+        throw ResourceError("--res " + std::to_string(options.res) + ": a " + std::to_string(res[0]) + " x " +
+                            std::to_string(res[1]) + " x " + std::to_string(res[2]) + " grid needs about " +
+                            std::to_string(cells * 100 / (1 << 20)) + " MB; the limit is " +
+                            std::to_string(max_cells * 100 / (1 << 20)) + " MB");
+    const GridShape<3> grid(res, h, lo - Vec<3>::Constant(pad * h));
+    const CellField<3> phi = mesh_sdf(query, grid);
+    const auto [lo_it, hi_it] = std::minmax_element(phi.data.begin(), phi.data.end());
+    const Real volume = liquid_volume<3>(phi);
+    const MeshCheck check_result = check(mesh);
+    if (!options.out.empty()) {
+        std::vector<cv::Mat> parts;
+        const char* names[3] = {"x", "y", "z"};
+        for (int axis : {2, 0, 1}) {
+            const CellField<2> slice = mid_slice(phi, axis);
+            const auto [s_lo, s_hi] = std::minmax_element(slice.data.begin(), slice.data.end());
+            char label[96];
+            std::snprintf(label, sizeof label, "%s = %.4g (mid slice)", names[axis],
+                          grid.origin[axis] + (res[axis] / 2 + 0.5) * h);
+            parts.push_back(sim2d::labelled(sdf_picture(slice, *s_lo, *s_hi), label));
+        }
+        write_picture(options.out, sim2d::side_by_side(parts, 8));
+    }
+    if (options.json) {
+        nlohmann::ordered_json j;
+        j["inside_volume"] = volume;
+        j["mesh_volume"] = mesh.signed_volume();
+        j["res"] = options.res;
+        j["h"] = h;
+        j["min"] = *lo_it;
+        j["max"] = *hi_it;
+        j["closed"] = check_result.closed;
+        out << j.dump() << "\n";
+    } else {
+        char line[320];
+        std::snprintf(line, sizeof line,
+                      "inside volume %.6g, mesh volume %.6g%s, res %d (%d x %d x %d cells), h %.6g, SDF min %.6g, max %.6g "
+                      "(the file's units)",
+                      volume, mesh.signed_volume(), check_result.closed ? "" : " (open: depends on the origin)", options.res,
+                      res[0], res[1], res[2], h, *lo_it, *hi_it);
+        out << line << "\n";
+        for (const std::string& w : mesh_warnings<3>(options.input, check_result)) out << "warning: " << w << "\n";
+    }
+    out.flush();
+    return 0;
+}
+
 }  // namespace
 
 int run_sdf(const SdfOptions& options) { return run_sdf(options, std::cout); }
@@ -91,11 +192,10 @@ int run_sdf(const SdfOptions& options) { return run_sdf(options, std::cout); }
 int run_sdf(const SdfOptions& options, std::ostream& out) {
     const std::string& input = options.input;
     const std::string ext = lower_extension(input);
-    if (ext == ".obj" || ext == ".gltf" || ext == ".glb")
-        throw InputError("'" + input + "': mesh inputs come with the 3D targets issue; give a PNG/JPG/BMP");
     if (options.res < 2) throw InputError("--res " + std::to_string(options.res) + ": expected at least 2 cells");
     if (!options.out.empty() && lower_extension(options.out) != ".png")
         throw InputError("--out '" + options.out + "': the SDF picture is a PNG; give a file name ending in .png");
+    if (ext == ".obj" || ext == ".gltf" || ext == ".glb") return run_mesh_sdf(options, out);
 
     sim2d::ImageSpec spec;
     spec.path = input;
@@ -134,16 +234,7 @@ int run_sdf(const SdfOptions& options, std::ostream& out) {
     // What this grid can hold of the picture as a target: its pieces and its thin parts.
     const ShapeLimits limits = shape_limits<2>(phi, nullptr);
 
-    if (!options.out.empty()) {
-        const fs::path parent = fs::path(options.out).parent_path();
-        if (!parent.empty()) make_dirs(parent.string());
-        const cv::Mat picture = sdf_picture(phi, lo, hi);
-        try {
-            write_atomically(options.out, [&](const std::string& tmp) { return cv::imwrite(tmp, picture); });
-        } catch (const std::runtime_error& e) {
-            throw ResourceError(e.what());
-        }
-    }
+    if (!options.out.empty()) write_picture(options.out, sdf_picture(phi, lo, hi));
 
     if (options.json) {
         nlohmann::ordered_json j;

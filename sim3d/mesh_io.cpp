@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -50,8 +51,34 @@ struct ObjData {
     std::vector<tinyobj::shape_t> shapes;
 };
 
+// tinyobjloader reads a coordinate it cannot parse ("nan", "inf", "1e999", a word) as 0, so the
+// vertex lines are checked here first: every coordinate a finite number.
+void check_obj_coordinates(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::string line;
+    for (long number = 1; std::getline(in, line); ++number) {
+        if (line.size() < 2 || line[0] != 'v' || (line[1] != ' ' && line[1] != '\t')) continue;
+        const char* p = line.c_str() + 1;
+        for (int k = 0; k < 3; ++k) {
+            while (*p == ' ' || *p == '\t') ++p;
+            if (*p == '\0' || *p == '\r') {
+                if (k < 2) fail(path, "line " + std::to_string(number) + ": a vertex needs at least two coordinates");
+                break;
+            }
+            char* end = nullptr;
+            const double v = std::strtod(p, &end);
+            const bool word_ends = end != p && (*end == '\0' || *end == ' ' || *end == '\t' || *end == '\r');
+            if (!word_ends || !std::isfinite(v))
+                fail(path, "line " + std::to_string(number) + ": vertex coordinate '" +
+                               std::string(p, size_t(std::strcspn(p, " \t\r"))) + "' is not a finite number (NaN or inf)");
+            p = end;
+        }
+    }
+}
+
 ObjData read_obj(const std::string& path) {
     require_readable(path);
+    check_obj_coordinates(path);
     tinyobj::ObjReaderConfig config;
     config.triangulate = false;  // fans are made here, after the indices are checked
     config.vertex_color = false;
@@ -165,12 +192,20 @@ struct BufferFolder {
     std::string refused;  // the first path refused, for the message
 };
 
-bool read_buffer_file(std::vector<unsigned char>* out, std::string* err, const std::string& filepath, void* user) {
-    auto* guard = static_cast<BufferFolder*>(user);
+bool inside_folder(const std::string& filepath, BufferFolder& guard) {
     std::error_code ec;
     const fs::path p = fs::weakly_canonical(fs::path(filepath), ec);
-    if (ec || p.parent_path() != guard->folder) {
-        if (guard->refused.empty()) guard->refused = filepath;
+    if (!ec && p.parent_path() == guard.folder) return true;
+    if (guard.refused.empty()) guard.refused = filepath;
+    return false;
+}
+
+bool buffer_exists(const std::string& filepath, void* user) {
+    return inside_folder(filepath, *static_cast<BufferFolder*>(user)) && tinygltf::FileExists(filepath, nullptr);
+}
+
+bool read_buffer_file(std::vector<unsigned char>* out, std::string* err, const std::string& filepath, void* user) {
+    if (!inside_folder(filepath, *static_cast<BufferFolder*>(user))) {
         if (err) *err = "refused";
         return false;
     }
@@ -225,7 +260,7 @@ SimplexMesh<3> load_gltf(const std::string& path, bool binary) {
     std::error_code ec;
     guard.folder = fs::weakly_canonical(fs::absolute(path), ec).parent_path();
     guard.file = path;
-    tinygltf::FsCallbacks callbacks{&tinygltf::FileExists, &tinygltf::ExpandFilePath, &read_buffer_file,
+    tinygltf::FsCallbacks callbacks{&buffer_exists, &tinygltf::ExpandFilePath, &read_buffer_file,
                                     &tinygltf::WriteWholeFile, &guard};
     loader.SetFsCallbacks(callbacks);
     loader.SetImageLoader(&skip_image, nullptr);

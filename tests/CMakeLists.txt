@@ -34,6 +34,8 @@ add_executable(aquaform_tests
   test_run_outputs.cpp
   test_shape_report.cpp
   test_mesh_query.cpp
+  test_mesh_io.cpp
+  test_targets_3d.cpp
 )
 target_link_libraries(aquaform_tests PRIVATE aquaform_app aquaform_sim3d aquaform_gui_model doctest::doctest aq_warnings)
 # AQ_SOURCE_DIR comes with aquaform_app.
