@@ -476,10 +476,12 @@ SceneConfig parse_scene(const Json& scene, const std::string& origin, const std:
     parse_pressure(top, c);
 
     const Json* output = top.find("output");
-    const ObjectReader o(origin, output ? *output : empty, "output", {"frames", "masks", "every"});
+    const ObjectReader o(origin, output ? *output : empty, "output", {"frames", "masks", "vdb", "every"});
     c.output.frames = o.boolean("frames", c.output.frames);
     c.output.masks = o.boolean("masks", c.output.masks);
     o.require(!c.output.masks || c.dim == 2, "masks", "masks are written in 2D only; use false in 3D");
+    c.output.vdb = o.boolean("vdb", c.output.vdb);
+    o.require(!c.output.vdb || c.dim == 3, "vdb", "OpenVDB level sets are written in 3D only; use false in 2D");
     c.output.every = o.integer("every", c.output.every);
     o.require(c.output.every >= 1, "every", "expected an integer >= 1");
     o.require(c.output.every <= c.time.frames, "every",
@@ -500,7 +502,7 @@ Json scene_to_json(const SceneConfig& c) {
     j["time"] = {{"frames", c.time.frames}, {"fps", c.time.fps}, {"cfl", c.dim == 2 ? c.d2.params.cfl : c.d3.params.cfl}};
     j["level_set"] = level_set_json(c.d2.params);
     j["pressure"] = pressure_json(c.d2.params.pressure);
-    j["output"] = {{"frames", c.output.frames}, {"masks", c.output.masks}, {"every", c.output.every}};
+    j["output"] = {{"frames", c.output.frames}, {"masks", c.output.masks}, {"vdb", c.output.vdb}, {"every", c.output.every}};
     return j;
 }
 

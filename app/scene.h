@@ -39,6 +39,7 @@ struct TimeConfig {
 struct OutputConfig {
     bool frames = true;                // DIR/frames/%04d.png|.obj
     bool masks = false;                // DIR/masks/%04d.png (2D only)
+    bool vdb = false;                  // DIR/frames/%04d.vdb, the level set for Blender and Houdini (3D only)
     int every = 1;                     // write every n-th frame; output frame n is at t = n every / fps
 };
 

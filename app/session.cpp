@@ -5,6 +5,7 @@
 #include "grid_limits.h"
 #include "json_reader.h"
 #include "marching_cubes.h"
+#include "vdb_io.h"
 #include "obj_io.h"
 #include "output.h"
 #include "scene_fields.h"
@@ -136,6 +137,7 @@ template <int D> void Session<D>::write_frame(const std::string& dir, int n) con
     } else {
         if (scene_.output.frames)
             sim3d::write_obj(dir + "/frames/" + frame_file_name(n, "obj"), sim3d::marching_cubes(solver_.phi()));
+        if (scene_.output.vdb) sim3d::write_vdb(dir + "/frames/" + frame_file_name(n, "vdb"), solver_.phi());
     }
 }
 
@@ -257,7 +259,7 @@ template <int D> int run_dim(const SceneConfig& scene, const RunOptions& options
     for (const std::string& w : session.warnings()) std::fprintf(stderr, "aquaform: warning: %s\n", w.c_str());
     const std::string& dir = options.out_dir;
     make_dirs(dir);
-    if (scene.output.frames) make_dirs(dir + "/frames");
+    if (scene.output.frames || scene.output.vdb) make_dirs(dir + "/frames");
     if (scene.output.masks) make_dirs(dir + "/masks");
     write_text_atomic(dir + "/scene.json", scene_to_string(scene));
     session.write_start(dir);

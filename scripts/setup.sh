@@ -7,6 +7,7 @@ packages=(
   cmake g++ make pkg-config
   libeigen3-dev libopencv-dev nlohmann-json3-dev libcli11-dev doctest-dev
   libglfw3-dev libimgui-dev libglm-dev libtinygltf-dev libnanoflann-dev libtinyobjloader-dev
+  libopenvdb-dev libboost-iostreams-dev
   xvfb xauth
 )
 

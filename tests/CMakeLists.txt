@@ -36,8 +36,9 @@ add_executable(aquaform_tests
   test_mesh_query.cpp
   test_mesh_io.cpp
   test_targets_3d.cpp
+  test_vdb_io.cpp
 )
-target_link_libraries(aquaform_tests PRIVATE aquaform_app aquaform_sim3d aquaform_gui_model doctest::doctest aq_warnings)
+target_link_libraries(aquaform_tests PRIVATE aquaform_app aquaform_sim3d aquaform_gui_model doctest::doctest OpenVDB::openvdb aq_warnings)
 # AQ_SOURCE_DIR comes with aquaform_app.
 target_compile_definitions(aquaform_tests PRIVATE AQ_EXE="$<TARGET_FILE:aquaform>")
 add_dependencies(aquaform_tests aquaform)

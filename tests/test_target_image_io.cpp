@@ -66,7 +66,7 @@ TEST_CASE("target_image: bad pictures give one-line errors that name the file") 
     for (const std::string& msg : {coverage_error(text_png), coverage_error(empty_png), coverage_error(black)})
         CHECK(msg.find('\n') == std::string::npos);
 
-    // Through the command: InputError, same message; meshes are refused with a pointer.
+    // Through the command: InputError, same message; a missing mesh is named too.
     app::SdfOptions o;
     o.input = missing;
     std::ostringstream sink;
@@ -74,8 +74,8 @@ TEST_CASE("target_image: bad pictures give one-line errors that name the file") 
     o.input = black;
     CHECK(error_of<app::InputError>([&] { app::run_sdf(o, sink); }).find("all black") != std::string::npos);
     o.input = (dir / "cow.obj").string();
-    CHECK(error_of<app::InputError>([&] { app::run_sdf(o, sink); }).find("mesh inputs come with the 3D targets issue") !=
-          std::string::npos);
+    CHECK(names(error_of<app::InputError>([&] { app::run_sdf(o, sink); }), o.input));
+    CHECK(error_of<app::InputError>([&] { app::run_sdf(o, sink); }).find("no such file") != std::string::npos);
 }
 
 TEST_CASE("target_image: alpha is honoured and 16-bit pictures are scaled") {
