@@ -14,6 +14,7 @@ add_library(aquaform_app STATIC
   grid_limits.cpp
   scene_meshes.cpp
   mesh_check_command.cpp
+  bench_mesh.cpp
 )
 target_include_directories(aquaform_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(aquaform_app PUBLIC AQ_VERSION="${PROJECT_VERSION}" AQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

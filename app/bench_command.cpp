@@ -2,6 +2,7 @@
 #include "bench_command.h"
 
 #include "big_array.h"
+#include "bench_mesh.h"
 #include "demo_scene.h"
 #include "pcg.h"
 #include "poisson.h"
@@ -84,6 +85,8 @@ struct CaseSpec {
     int max_steps;       // and at most this many steps
     bool quick;
     bool eigen;          // run Eigen's IC-CG baseline
+    const char* base_dir = nullptr;  // where the scene's relative files are (the source tree's scenes/)
+    const char* mesh = nullptr;      // a mesh distance case (bench_mesh.h): the file under the source tree
 };
 
 const std::vector<CaseSpec>& cases() {
@@ -96,6 +99,8 @@ const std::vector<CaseSpec>& cases() {
         {"fs3d_64", 3, 64, k_dam_break_3d, 0.1, 30, true, true},
         {"fs3d_128", 3, 128, k_dam_break_3d, 0.1, 30, false, true},
         {"fs3d_256", 3, 256, nullptr, 0, 0, false, false},
+        {"sdf_spot_128", 3, 128, nullptr, 0, 0, true, false, nullptr, AQ_SOURCE_DIR "/meshes/spot.obj"},
+        {"spot3d_96", 3, 96, k_demo_scene_3d, 0.1, 30, false, true, AQ_SOURCE_DIR "/scenes"},
     };
     return list;
 }
@@ -302,7 +307,7 @@ template <int D> bool run_step_case(const CaseSpec& spec, nlohmann::json& out) {
                                                                   : "[" + std::to_string(spec.res) + "," + std::to_string(spec.res) + "," +
                                                                         std::to_string(spec.res) + "]"),
                                   "output.frames=false"};
-    SceneConfig scene = load_scene_text(spec.scene, spec.name, sets);
+    SceneConfig scene = load_scene_text(spec.scene, spec.name, sets, spec.base_dir ? spec.base_dir : ".");
     const auto t0 = Clock::now();
     Session<D> session(scene);
     out["ms_scene_setup"] = ms_since(t0);
@@ -428,7 +433,8 @@ int run_bench(const BenchOptions& options) {
         nlohmann::json c{{"name", spec.name}, {"dim", spec.dim}, {"res", spec.res}};
         const auto t0 = Clock::now();
         bool case_ok;
-        if (!spec.scene) case_ok = run_solve_case_3d(spec, c);
+        if (spec.mesh) case_ok = run_mesh_sdf_case(spec.mesh, spec.res, c);
+        else if (!spec.scene) case_ok = run_solve_case_3d(spec, c);
         else if (spec.dim == 2) case_ok = run_step_case<2>(spec, c);
         else case_ok = run_step_case<3>(spec, c);
         c["wall_s"] = ms_since(t0) * 1e-3;
@@ -445,6 +451,7 @@ int run_bench(const BenchOptions& options) {
     std::printf("%-10s %-12s %9s %9s %8s %6s %9s %6s %9s %6s %7s %7s %8s\n", "case", "model", "ms/step", "mean", "solve", "iters",
                 "MIC(0)", "iters", "Eigen", "iters", "xMIC0", "xEigen", "GB/s");
     for (const auto& c : report["cases"]) {
+        if (!c["baselines"].contains("mic0_pcg")) continue;  // the mesh cases: their own lines below
         auto num = [&](const char* key) { return c.contains(key) && c[key].is_number() ? c[key].get<double>() : std::nan(""); };
         const auto& bl = c["baselines"];
         const bool ei = bl.contains("eigen_iccg");
@@ -454,6 +461,17 @@ int run_bench(const BenchOptions& options) {
                     ei ? bl["eigen_iccg"]["ms"].get<double>() : std::nan(""), ei ? bl["eigen_iccg"]["iters"].get<int>() : 0,
                     num("speedup_vs_mic0"), num("speedup_vs_eigen"), num("stencil_gbs"));
     }
+    for (const auto& c : report["cases"])
+        if (c.contains("ms_sdf"))
+            std::printf("%s: mesh_sdf %.0f ms on %lld cells; a point's closest point %.2f us (every face: %.0f us), "
+                        "winding number %.2f us (the exact sum: %.0f us)\n",
+                        c["name"].get<std::string>().c_str(), c["ms_sdf"].get<double>(), c["cells"].get<long long>(),
+                        c["closest_us"].get<double>(), c["baselines"]["closest_every_face_us"].get<double>(),
+                        c["winding_us"].get<double>(), c["baselines"]["winding_exact_sum_us"].get<double>());
+    for (const auto& c : report["cases"])
+        if (c.contains("control_pct") && c["name"].get<std::string>().rfind("spot", 0) == 0)
+            std::printf("%s: the control (J from the mesh's distance) is %.1f %% of the step\n", c["name"].get<std::string>().c_str(),
+                        c["control_pct"].get<double>());
     for (const auto& c : report["cases"])
         if (c.contains("stencil_full_gbs"))
             std::printf("%s, every cell an unknown: the stencil apply moves %.1f GB/s, %.0f %% of the run's STREAM and %.0f %% of "

@@ -4,6 +4,8 @@
 
 #include "json_reader.h"
 #include "liquid_solver.h"
+#include "mesh_io.h"
+#include "mesh_picture.h"
 #include "metrics_reader.h"
 #include "output.h"
 #include "picture_strip.h"
@@ -316,6 +318,23 @@ cv::Mat final_picture(const MethodResult& r, int w, int h) {
     return img;
 }
 
+// 3D: the run's final surface drawn from the fixed camera with its target.obj over it
+// (sim3d/mesh_picture.h), or the grey card when the run left none.
+cv::Mat final_picture_3d(const MethodResult& r, const SceneConfig& scene) {
+    sim3d::MeshView view;
+    view.domain = Vec<3>(scene.size[0], scene.size[1], scene.size[2]);
+    const std::string liquid = r.dir + "/final_liquid.obj", target = r.dir + "/target.obj";
+    if (!r.completed || !fs::is_regular_file(liquid)) return final_picture(MethodResult{}, view.width, view.height);
+    try {
+        SimplexMesh<3> t;
+        const bool has_target = fs::is_regular_file(target);
+        if (has_target) t = sim3d::load_mesh(target);
+        return sim3d::render_meshes(sim3d::load_mesh(liquid), has_target ? &t : nullptr, view);
+    } catch (const sim3d::MeshFileError&) {  // no liquid left to draw
+        return final_picture(MethodResult{}, view.width, view.height);
+    }
+}
+
 void write_compare_png(const std::string& path, const SceneConfig& scene, const std::vector<MethodResult>& results) {
     const int ppc = pixels_per_cell(scene.res[0]);
     const int w = scene.res[0] * ppc, h = scene.res[1] * ppc;  // the frames' size (write_frame_png)
@@ -324,7 +343,8 @@ void write_compare_png(const std::string& path, const SceneConfig& scene, const 
         std::string text = r.method;
         if (r.diverged || r.interrupted) text += ": " + r.status();
         else if (std::isfinite(r.iou_final)) text += "  IoU " + fixed(r.iou_final, 3);
-        parts.push_back(sim2d::labelled(final_picture(r, w, h), text, r.diverged || r.interrupted));
+        const cv::Mat picture = scene.dim == 3 ? final_picture_3d(r, scene) : final_picture(r, w, h);
+        parts.push_back(sim2d::labelled(picture, text, r.diverged || r.interrupted));
     }
     // Strips differ in height when a label was shrunk: side_by_side pads them at the top.
     write_png(path, sim2d::side_by_side(parts, k_gutter_px));
@@ -418,10 +438,10 @@ int run_compare(const CompareOptions& options) {
     }
 
     make_dirs(dir);
-    const bool picture = base.dim == 2;
+    const bool picture = true;
     std::string note;
-    if (picture) write_compare_png(dir + "/compare.png", base, results);
-    else note = "3D scene: no side-by-side picture; the final surfaces are <method>/final_liquid.obj.";
+    write_compare_png(dir + "/compare.png", base, results);
+    if (base.dim == 3) note = "3D scene: the pictures draw each method's final_liquid.obj over the target.";
     const bool plot = write_iou_plot(dir + "/iou.png", base, results);
     if (!plot) note += std::string(note.empty() ? "" : " ") + "No run recorded a step, so there is no iou.png.";
     const std::string table = markdown_table(results);

@@ -32,7 +32,6 @@ namespace fs = std::filesystem;
 constexpr double k_nan = std::numeric_limits<double>::quiet_NaN();
 constexpr int k_strip_frame_px = 256;   // width of each frame in strip.png
 constexpr int k_strip_gap_px = 8;       // white between them
-const double k_strip_times[] = {0.3, 1.0, 2.5};  // s; between the first and the last frame
 
 struct Frame {
     int n = 0;  // frames/NNNN.png or NNNN.obj
@@ -96,10 +95,10 @@ std::string time_text(double t) {
     return buf;
 }
 
-// The first frame, the ones nearest k_strip_times, the last; each at most once, in time order.
-std::vector<size_t> strip_frames(const std::vector<Frame>& frames) {
+// The first frame, the ones nearest `times`, the last; each at most once, in time order.
+std::vector<size_t> strip_frames(const std::vector<Frame>& frames, const std::vector<double>& times) {
     std::vector<size_t> picked = {0};
-    for (double target : k_strip_times) {
+    for (double target : times) {
         size_t best = 0;
         for (size_t k = 1; k < frames.size(); ++k)
             if (std::abs(frames[k].t - target) < std::abs(frames[best].t - target)) best = k;
@@ -148,10 +147,11 @@ cv::Mat frame_picture(const Frame& f, const std::string& dir) {
     }
 }
 
-void write_strip(const std::string& path, const std::vector<Frame>& frames, const MetricsColumns& metrics) {
+void write_strip(const std::string& path, const std::vector<Frame>& frames, const MetricsColumns& metrics,
+                 const std::vector<double>& times) {
     const std::string dir = fs::path(path).parent_path().string();
     std::vector<cv::Mat> parts;
-    for (size_t k : strip_frames(frames)) {
+    for (size_t k : strip_frames(frames, times)) {
         const Frame& f = frames[k];
         cv::Mat img = frame_picture(f, dir.empty() ? "." : dir);
         if (img.empty()) throw std::runtime_error("demo pictures: cannot read the frame '" + f.path + "'");
@@ -170,8 +170,9 @@ void write_strip(const std::string& path, const std::vector<Frame>& frames, cons
     sim2d::write_png_atomic(path, sim2d::side_by_side(parts, k_strip_gap_px));
 }
 
-void write_iou(const std::string& path, const std::string& metrics_path, const std::vector<Frame>& frames,
-               const MetricsColumns& metrics, const std::string& title, double goal_iou) {
+// Returns false (and writes nothing) when the run has no IoU: it had no target.
+bool write_iou(const std::string& path, const std::vector<Frame>& frames, const MetricsColumns& metrics,
+               const std::string& title, double goal_iou) {
     double t_end = frames.back().t;
     bool any = false;
     for (size_t k = 0; k < metrics.t.size(); ++k) {
@@ -179,7 +180,7 @@ void write_iou(const std::string& path, const std::string& metrics_path, const s
         t_end = std::isfinite(t_end) ? std::max(t_end, metrics.t[k]) : metrics.t[k];
         any = any || std::isfinite(metrics.iou_target[k]);
     }
-    if (!any) throw std::runtime_error("demo pictures: '" + metrics_path + "' has no iou_target value to plot");
+    if (!any) return false;
     if (!(t_end > 0)) t_end = 1;
 
     sim2d::PlotSeries iou;
@@ -207,16 +208,20 @@ void write_iou(const std::string& path, const std::string& metrics_path, const s
     spec.x_range = sim2d::PlotRange{0.0, t_end};
     spec.y_range = sim2d::PlotRange{0.0, 1.0};
     spec.legend = sim2d::LegendCorner::lower_right;  // the curve rises towards the upper right
+    std::vector<sim2d::PlotSeries> series{iou};
+    if (goal_iou > 0) series.push_back(goal);
     try {
-        sim2d::write_line_plot(path, spec, {iou, goal});
+        sim2d::write_line_plot(path, spec, series);
     } catch (const std::invalid_argument& e) {
         throw std::runtime_error(e.what());  // names path
     }
+    return true;
 }
 
 }  // namespace
 
-void write_demo_pictures(const std::string& dir, const std::string& title, double goal_iou) {
+bool write_demo_pictures(const std::string& dir, const std::string& title, double goal_iou,
+                         const std::vector<double>& times) {
     const std::string metrics_path = dir + "/metrics.csv";
     std::error_code ec;
     if (!fs::is_regular_file(metrics_path, ec))
@@ -225,8 +230,8 @@ void write_demo_pictures(const std::string& dir, const std::string& title, doubl
     if (metrics.t.empty()) throw std::runtime_error("demo pictures: '" + metrics_path + "' has no rows");
     std::vector<Frame> frames = list_frames(dir);
     set_frame_times(frames, dir, metrics);
-    write_strip(dir + "/strip.png", frames, metrics);
-    write_iou(dir + "/iou.png", metrics_path, frames, metrics, title, goal_iou);
+    write_strip(dir + "/strip.png", frames, metrics, times);
+    return write_iou(dir + "/iou.png", frames, metrics, title, goal_iou);
 }
 
 }  // namespace aq::app

@@ -1,18 +1,21 @@
 // The pictures `aquaform demo` adds to its output folder after a completed run (2D or 3D).
 #pragma once
 #include <string>
+#include <vector>
 
 namespace aq::app {
 
 // Reads the run in dir (frames/NNNN.png or NNNN.obj, metrics.csv and, when present, scene.json
 // for the frames' times and the domain, and target.obj) and writes
-//   dir/strip.png: five frames side by side, the first, those nearest t = 0.3 s, 1 s and 2.5 s, and
+//   dir/strip.png: frames side by side, the first, those nearest `times` (by default 0.3 s, 1 s, 2.5 s), and
 //                  the last (a frame picked twice on a short run is shown once), each about 256 px
 //                  wide under a label "t = 1.0 s   IoU 0.81" (IoU from the metrics.csv row nearest
 //                  the frame's time); 3D frames are drawn by sim3d/mesh_picture.h from a fixed
 //                  camera, the target translucent over them;
-//   dir/iou.png:   iou_target against t under `title`, with goal_iou as a dashed line.
+//   dir/iou.png:   iou_target against t under `title`, with goal_iou as a dashed line (none when
+//                  goal_iou <= 0); not written, and false returned, when the run had no target.
 // Throws std::runtime_error naming the file that is missing, unreadable or cannot be written.
-void write_demo_pictures(const std::string& dir, const std::string& title, double goal_iou);
+bool write_demo_pictures(const std::string& dir, const std::string& title, double goal_iou,
+                         const std::vector<double>& times = {0.3, 1.0, 2.5});
 
 }  // namespace aq::app

@@ -4,6 +4,7 @@
 #include "demo_pictures.h"
 #include "demo_scene.h"
 #include "mesh_check_command.h"
+#include <filesystem>
 #include <iostream>
 #include "sdf_command.h"
 #include "liquid_solver.h"
@@ -136,6 +137,15 @@ int main(int argc, char** argv) {
     mesh_check->add_option("MESH", mesh_check_path, "Mesh file (.obj, .gltf, .glb; an OBJ of 'l' lines is 2D)")->required();
     mesh_check->add_flag("--json", mesh_check_json, "Print the counts as JSON (INTERFACE.md)");
 
+    CLI::App* strip = app.add_subcommand("strip", "Pictures of a finished run folder: strip.png (frames side by side; 3D "
+                                                   "frames drawn from a fixed camera) and iou.png when it had a target");
+    std::string strip_dir;
+    strip->add_option("DIR", strip_dir, "A run's output folder (frames/, metrics.csv, scene.json)")->required();
+    std::vector<double> strip_times{0.3, 1.0, 2.5};
+    strip->add_option("--times", strip_times, "Comma-separated times [s] of the frames shown between the first and the last")
+        ->delimiter(',')
+        ->check(CLI::NonNegativeNumber);
+
     CLI::App* demo = app.add_subcommand("demo", "Run the built-in demo headless: \"2007\" flows into \"CASA\" (2D), or a sphere into Spot the cow (--dim 3)");
     std::string demo_out;
     int demo_dim = 2;
@@ -199,6 +209,17 @@ int main(int argc, char** argv) {
             return run_sdf(sdf_opts);
         }
         if (*mesh_check) return run_mesh_check(mesh_check_path, mesh_check_json, std::cout);
+        if (*strip) {
+            try {
+                const bool iou = write_demo_pictures(strip_dir, "IoU with the target: " +
+                                                                    std::filesystem::path(strip_dir).filename().string(), 0,
+                                                     strip_times);
+                std::printf("aquaform strip: %s/strip.png%s\n", strip_dir.c_str(), iou ? (", " + strip_dir + "/iou.png").c_str() : "");
+            } catch (const std::runtime_error& e) {
+                throw InputError(e.what());
+            }
+            return 0;
+        }
         if (*demo) {
             const bool three = demo_dim == 3;
             const SceneConfig scene = three ? load_scene_text(k_demo_scene_3d, k_demo_name_3d, {}, demo_base_dir_3d())
