@@ -2,8 +2,11 @@
 // glTF and GLB written here byte by byte, and every kind of broken file, each a clear exit 2.
 #include "cli_helpers.h"
 #include "mesh_io.h"
+#include "scene.h"
+#include "scene_fields.h"
 
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include <cstring>
 #include <vector>
@@ -228,4 +231,63 @@ TEST_CASE("mesh_io: mesh-check and sdf on the reference meshes, as JSON") {
     CHECK(std::abs(k["inside_volume"].get<double>() / 7.50e-4 - 1) < 0.02);
     CHECK(k["min"].get<double>() < 0);
     CHECK(std::filesystem::file_size(tmp / "s.png") > 10000);
+}
+
+TEST_CASE("mesh_io: aquaform strip draws a 3D run's OBJ frames with its target; no target, no iou.png") {
+    const test::TempDir tmp("strip3d");
+    const std::string scene = tmp / "s.json";
+    write_text(scene, R"({"dim": 3, "grid": {"res": [20, 20, 20], "size": [1, 1, 1]}, "fluid": {"gravity": [0, 0, 0]},
+      "source": {"sphere": {"center": [0.5, 0.5, 0.5], "radius": 0.22}},
+      "target": {"mesh": ")" + mesh_path("spot.obj") + R"("}, "time": {"frames": 3}})");
+    REQUIRE(run_exe(tmp, "run " + quote(scene) + " --out " + quote(tmp / "with") + " --quiet").code == 0);
+    CHECK(std::filesystem::is_regular_file(tmp / "with/target.obj"));
+    const Result r = run_exe(tmp, "strip " + quote(tmp / "with") + " --times 0.05");
+    REQUIRE(r.code == 0);
+    const cv::Mat strip = cv::imread(tmp / "with/strip.png", cv::IMREAD_COLOR);
+    REQUIRE(!strip.empty());
+    // The liquid's blue (B > R by far) and the target's orange (R > B) are both drawn.
+    int blue = 0, orange = 0;
+    for (int y = 0; y < strip.rows; ++y)
+        for (int x = 0; x < strip.cols; ++x) {
+            const cv::Vec3b p = strip.at<cv::Vec3b>(y, x);
+            blue += p[0] > p[2] + 60;
+            orange += p[2] > p[0] + 60;
+        }
+    CHECK(blue > 2000);
+    CHECK(orange > 500);
+    CHECK(std::filesystem::is_regular_file(tmp / "with/iou.png"));
+
+    write_text(scene, R"({"dim": 3, "grid": {"res": [16, 16, 16], "size": [1, 1, 1]},
+      "source": {"box": {"min": [0, 0, 0], "max": [0.3, 0.5, 1]}}, "time": {"frames": 2}})");
+    REQUIRE(run_exe(tmp, "run " + quote(scene) + " --out " + quote(tmp / "without") + " --quiet").code == 0);
+    CHECK(run_exe(tmp, "strip " + quote(tmp / "without")).code == 0);
+    CHECK(std::filesystem::is_regular_file(tmp / "without/strip.png"));
+    CHECK_FALSE(std::filesystem::is_regular_file(tmp / "without/iou.png"));
+    const Result missing = run_exe(tmp, "strip " + quote(tmp / "nowhere"));
+    CHECK(missing.code == 2);
+    CHECK(contains(missing.err, "nowhere"));
+}
+
+TEST_CASE("mesh_io: a 2D target from OBJ polylines is the polygon's signed distance (fit none and contain)") {
+    const test::TempDir tmp("poly2d");
+    // A square of side 0.4 centred at (0.5, 0.5), clockwise on purpose (|w| > 1/2 takes either way).
+    write_text(tmp / "square.obj", "v 0.3 0.3\nv 0.3 0.7\nv 0.7 0.7\nv 0.7 0.3\nl 1 2 3 4 1\n");
+    const std::string base = R"({"dim": 2, "grid": {"res": [64, 64], "size": [1, 1]},
+      "source": {"sphere": {"center": [0.5, 0.5], "radius": 0.2}}, )";
+    for (const char* fit : {"none", "contain"}) {
+        CAPTURE(fit);
+        const app::SceneConfig scene = app::load_scene_text(
+            base + R"("target": {"mesh": "square.obj", "fit": ")" + fit + R"(", "margin": 0.3}})", "poly", {}, tmp.path.string());
+        const CellField<2> phi = app::items_sdf<2>(scene, scene.d2.target, "target");
+        Real worst = 0;
+        test::for_each_point_serial<2>(phi.shape.res, [&](const IVec<2>& c, Index i) {
+            const Vec<2> q = (phi.shape.cell_center(c) - Vec<2>(0.5, 0.5)).cwiseAbs() - Vec<2>(0.2, 0.2);
+            const Real exact = q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);  // a box's signed distance
+            if (std::abs(exact) < 3 * phi.shape.h) worst = std::max(worst, std::abs(phi[i] - exact));
+        });
+        MESSAGE(std::string(fit) << ": worst error in the band " << worst / phi.shape.h << " h");
+        // A polygon's distance is exact; tinyobjloader reads the coordinates as floats (0.3 becomes
+        // 0.30000001), which "contain" (margin 0.3 maps the square onto itself) scales away.
+        CHECK(worst < 1e-7);
+    }
 }

@@ -115,7 +115,7 @@ TEST_CASE("scene: a three-entry grid.res means 3D, and shapes read three coordin
 TEST_CASE("scene: the shipped scenes parse and survive the resolved round trip") {
     for (const char* name : {"dam_break_2d", "dam_break_3d", "drop_in_pool_2d", "zalesak_2d", "single_vortex_2d",
                              "casa_2d", "star_2d", "star_gravity_2d", "bubbles_heart_2d", "compare_2d", "sketch_2d", "dots_2d",
-                             "spot_3d"}) {
+                             "spot_3d", "bunny_3d", "compare_3d", "drops_3d"}) {
         CAPTURE(name);
         const SceneConfig c = load_scene(std::string(AQ_SOURCE_DIR) + "/scenes/" + name + ".json");
         CHECK(c.name == name);
