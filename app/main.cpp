@@ -164,7 +164,7 @@ int main(int argc, char** argv) {
     CLI::App* gui = app.add_subcommand("gui", "The GUI: a 1280x800 window with the sketch canvas, panels and live plots");
     std::string gui_scene, screenshot;
     int gui_frames = 10, gui_threads = 1;
-    gui->add_option("SCENE", gui_scene, "2D scene file to open (default: the demo, casa_2d)");
+    gui->add_option("SCENE", gui_scene, "Scene file to open, 2D or 3D (default: the demo, casa_2d)");
     gui->add_option("--screenshot", screenshot, "Run --frames frames, save the window as this PNG and exit");
     gui->add_option("--frames", gui_frames, "Simulation frames before the screenshot")->check(CLI::PositiveNumber);
     std::vector<std::string> gui_overlays;
@@ -174,6 +174,8 @@ int main(int argc, char** argv) {
         ->delimiter(',')
         ->allow_extra_args(false);
     gui->add_option("--tab", gui_tab, "Side bar tab open at the start: Scene, GFM jump, Sketch or Export");
+    std::string gui_camera;
+    gui->add_option("--camera", gui_camera, "3D scenes: the view's camera AZ,EL[,DIST] (degrees, degrees, metres)");
     gui->add_option("--threads", gui_threads, "OpenMP threads of the simulation (default 1: the window needs a core)")
         ->check(CLI::Range(1, 4096));
 
@@ -242,6 +244,7 @@ int main(int argc, char** argv) {
         options.threads = gui_threads;
         options.overlays = gui_overlays;
         options.tab = gui_tab;
+        options.camera = gui_camera;
         return aq::gui::run_gui(options);
 #else
         return no_gui();  // no subcommand, or `gui`

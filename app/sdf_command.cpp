@@ -109,23 +109,6 @@ SimplexMesh<3> read_mesh(const std::string& path) {
     }
 }
 
-// The plane through the middle cell across `axis` of a 3D field, as a 2D field whose x and y
-// are the other two axes (x, y for z; z, y for x; x, z for y), so each slice reads upright.
-CellField<2> mid_slice(const CellField<3>& phi, int axis) {
-    const GridShape<3>& g = phi.shape;
-    const int u = axis == 0 ? 2 : 0, v = axis == 1 ? 2 : 1;
-    CellField<2> out(GridShape<2>(IVec<2>(g.res[u], g.res[v]), g.h));
-    const int mid = g.res[axis] / 2;
-    for_each_cell(out.shape, [&](const IVec<2>& c, Index i) {
-        IVec<3> q;
-        q[axis] = mid;
-        q[u] = c[0];
-        q[v] = c[1];
-        out[i] = phi(q);
-    });
-    return out;
-}
-
 // `aquaform sdf MESH`: a 3D mesh's distance on res cells along its box's longest side, with
 // three cells to spare on every side.
 int run_mesh_sdf(const SdfOptions& options, std::ostream& out) {
@@ -152,7 +135,7 @@ int run_mesh_sdf(const SdfOptions& options, std::ostream& out) {
         std::vector<cv::Mat> parts;
         const char* names[3] = {"x", "y", "z"};
         for (int axis : {2, 0, 1}) {
-            const CellField<2> slice = mid_slice(phi, axis);
+            const CellField<2> slice = axis_slice(phi, axis, res[axis] / 2);
             const auto [s_lo, s_hi] = std::minmax_element(slice.data.begin(), slice.data.end());
             char label[96];
             std::snprintf(label, sizeof label, "%s = %.4g (mid slice)", names[axis],

@@ -6,6 +6,7 @@
 #include "panels.h"
 #include "picture_strip.h"
 #include "viewport.h"
+#include "viewport3d.h"
 #include "widgets.h"
 
 #define GL_GLEXT_PROTOTYPES
@@ -104,26 +105,7 @@ struct FrameStats {
     }
 };
 
-void toolbar(GuiState& s, SimWorker& worker, const WorkerStatus& st, const Snapshot& snap, double fps) {
-    if (ImGui::Button(st.playing ? "Pause" : st.finished ? "Done" : "Play", ImVec2(60, 0))) worker.toggle_play();
-    tip(st.finished ? "The run has reached its last frame: Reset (R) to run it again, or raise frames in the Scene tab"
-                    : "Run or pause the simulation (Space)");
-    ImGui::SameLine();
-    if (ImGui::Button("Step")) worker.step_frame();
-    tip("Advance one frame (S)");
-    ImGui::SameLine();
-    if (ImGui::Button("Reset")) s.reset_requested = true;
-    tip("Build the simulation again from the edited scene and the painted sketches (R)");
-    ImGui::SameLine();
-    if (ImGui::Button("Reload")) s.reload_requested = true;
-    tip("Read the scene last opened or saved again (the demo if none), dropping the edits, and reset");
-    ImGui::SameLine();
-    ImGui::SetNextItemWidth(150);
-    if (ImGui::SliderFloat("##speed", &s.speed, 0, 2, s.speed == 0 ? "speed: max" : "speed %.2fx")) worker.set_speed(s.speed);
-    tip("Simulated seconds per wall-clock second (0: as fast as the machine goes)");
-    ImGui::SameLine();
-    ImGui::Text("frame %d/%d  t %.2f s  %.0f ms/step  %.0f fps", st.frame, st.n_frames, st.t, st.step_ms, fps);
-
+void view2d_toolbar(GuiState& s) {
     ImGui::Checkbox("target", &s.view.target_outline);
     tip("The target's outline (its zero level)");
     ImGui::SameLine();
@@ -144,6 +126,66 @@ void toolbar(GuiState& s, SimWorker& worker, const WorkerStatus& st, const Snaps
     ImGui::SameLine();
     if (ImGui::Button("Fit")) s.view.zoom = 1, s.view.pan_x = s.view.pan_y = 0;
     tip("Zoom and pan back to the whole domain (wheel zooms, right or middle drag pans)");
+}
+
+// 3D: the target, J on the surface, particles, a slice through a field (axis and position), Fit
+// and preset views.
+void view3d_toolbar(GuiState& s) {
+    View3DState& v = s.view3;
+    ImGui::Checkbox("target", &v.target);
+    tip("The target, translucent orange");
+    ImGui::SameLine();
+    ImGui::Checkbox("J", &v.jump);
+    tip("The liquid's surface coloured by the pressure jump J the projection applies there (Pa): the first paper's control");
+    ImGui::SameLine();
+    ImGui::Checkbox("particles", &v.slice.particles);
+    tip("The particle level set's particles (dark: liquid side, light: air side)");
+    ImGui::SameLine();
+    static const char* const fields[] = {"no slice", "pressure", "J", "target SDF", "speed"};
+    int field = static_cast<int>(v.slice.field);
+    ImGui::SetNextItemWidth(100);
+    if (ImGui::Combo("##slice", &field, fields, 5)) v.slice.field = static_cast<SliceField>(field);
+    tip("A plane through a field: pressure (Pa), J (Pa), the target's signed distance (m), speed (m/s)");
+    ImGui::SameLine();
+    static const char* const axes[] = {"x", "y", "z"};
+    ImGui::SetNextItemWidth(40);
+    ImGui::Combo("##axis", &v.slice.axis, axes, 3);
+    tip("The axis the slice is across");
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(90);
+    ImGui::SliderFloat("##at", &v.slice.position, 0, 1, "at %.2f");
+    tip("Where along the axis, as a fraction of the domain");
+    ImGui::SameLine();
+    if (ImGui::Button("Fit")) v.fitted = false, v.camera_text.clear();
+    tip("The whole domain in view from the current direction (F)");
+    for (const char* preset : {"front", "side", "top", "corner"}) {
+        ImGui::SameLine();
+        if (ImGui::SmallButton(preset)) preset_view(preset, v.camera);
+    }
+}
+
+void toolbar(GuiState& s, SimWorker& worker, const WorkerStatus& st, const Snapshot& snap, double fps) {
+    if (ImGui::Button(st.playing ? "Pause" : st.finished ? "Done" : "Play", ImVec2(60, 0))) worker.toggle_play();
+    tip(st.finished ? "The run has reached its last frame: Reset (R) to run it again, or raise frames in the Scene tab"
+                    : "Run or pause the simulation (Space)");
+    ImGui::SameLine();
+    if (ImGui::Button("Step")) worker.step_frame();
+    tip("Advance one frame (S)");
+    ImGui::SameLine();
+    if (ImGui::Button("Reset")) s.reset_requested = true;
+    tip("Build the simulation again from the edited scene and the painted sketches (R)");
+    ImGui::SameLine();
+    if (ImGui::Button("Reload")) s.reload_requested = true;
+    tip("Read the scene last opened or saved again (the demo if none), dropping the edits, and reset");
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(150);
+    if (ImGui::SliderFloat("##speed", &s.speed, 0, 2, s.speed == 0 ? "speed: max" : "speed %.2fx")) worker.set_speed(s.speed);
+    tip("Simulated seconds per wall-clock second (0: as fast as the machine goes)");
+    ImGui::SameLine();
+    ImGui::Text("frame %d/%d  t %.2f s  %.0f ms/step  %.0f fps", st.frame, st.n_frames, st.t, st.step_ms, fps);
+
+    if (snap.serial > 0 ? snap.dim == 3 : s.scene.dim == 3) view3d_toolbar(s);
+    else view2d_toolbar(s);
     // Two lines are kept for the message, so that the picture does not jump when one wraps.
     ImGui::BeginChild("message", ImVec2(0, 2 * ImGui::GetTextLineHeightWithSpacing()), false,
                       ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoBackground);
@@ -214,24 +256,24 @@ const char* panel_titles() {
 app::SceneConfig initial_scene(const GuiOptions& o) {
     app::SceneConfig scene = o.scene_path.empty() ? app::load_scene_text(app::k_demo_scene_2d, app::k_demo_name_2d)
                                                   : app::load_scene(o.scene_path);
-    require_2d(scene, o.scene_path.empty() ? std::string("the scene") : o.scene_path);
     return scene;
 }
 
 }  // namespace
 
-void apply_overlays(const std::vector<std::string>& words, ViewOptions& v) {
+void apply_overlays(const std::vector<std::string>& words, ViewOptions& v, View3DState& v3) {
     if (words.empty()) return;
     v = ViewOptions{};
     v.target_outline = v.jump = false;
+    v3.target = v3.jump = false;
     for (const std::string& w : words) {
-        if (w == "target") v.target_outline = true;
-        else if (w == "J" || w == "j") v.jump = true;
+        if (w == "target") v.target_outline = v3.target = true;
+        else if (w == "J" || w == "j") v.jump = v3.jump = true;
         else if (w == "arrows") v.velocity = true;
-        else if (w == "particles") v.particles = true;
-        else if (w == "pressure") v.field = FieldOverlay::Pressure;
-        else if (w == "sdf") v.field = FieldOverlay::TargetSdf;
-        else if (w == "speed") v.field = FieldOverlay::Speed;
+        else if (w == "particles") v.particles = v3.slice.particles = true;
+        else if (w == "pressure") v.field = FieldOverlay::Pressure, v3.slice.field = SliceField::Pressure;
+        else if (w == "sdf") v.field = FieldOverlay::TargetSdf, v3.slice.field = SliceField::TargetSdf;
+        else if (w == "speed") v.field = FieldOverlay::Speed, v3.slice.field = SliceField::Speed;
         else
             throw app::InputError("--overlays: unknown overlay \"" + w +
                                   "\"; expected target, J, arrows, particles, pressure, sdf or speed");
@@ -241,7 +283,15 @@ void apply_overlays(const std::vector<std::string>& words, ViewOptions& v) {
 int run_gui(const GuiOptions& o) {
     app::SceneConfig scene = initial_scene(o);  // bad input fails before a window opens
     ViewOptions view_options;
-    apply_overlays(o.overlays, view_options);
+    View3DState view3;
+    apply_overlays(o.overlays, view_options, view3);
+    if (!o.camera.empty()) {
+        Camera3D check;
+        if (!parse_camera(o.camera, check))
+            throw app::InputError("--camera '" + o.camera + "': expected AZ,EL[,DIST]: azimuth and elevation in degrees "
+                                  "(elevation within -89..89) and a distance in metres > 0, e.g. 35,22,2.5");
+        view3.camera_text = o.camera;
+    }
     if (!o.tab.empty() && std::none_of(panels().begin(), panels().end(), [&](const Panel& p) { return o.tab == p.title; }))
         throw app::InputError("--tab: no tab \"" + o.tab + "\"; expected one of " + panel_titles());
 
@@ -287,6 +337,7 @@ int run_gui(const GuiOptions& o) {
         GuiState s;
         s.scene = scene;
         s.view = view_options;
+        s.view3 = view3;
         bool first_frame = true;
         s.scene_path = o.scene_path.empty() ? "my_scene.json" : o.scene_path;
         s.loaded_path = o.scene_path;
@@ -302,6 +353,7 @@ int run_gui(const GuiOptions& o) {
         }
         Snapshot snap;
         ViewCache view;
+        Viewport3D view3d;
         unsigned seen_error = 0, seen_session = 0;
         FrameStats stats;
         double last = now_s(), fps = 0;
@@ -368,6 +420,7 @@ int run_gui(const GuiOptions& o) {
                 s.live_dirty = false;
             }
             update_painted_target(s, worker, snap);
+            worker.set_view3d(s.view3.slice);
 
             ImGui_ImplOpenGL3_NewFrame();
             ImGui_ImplGlfw_NewFrame();
@@ -403,7 +456,8 @@ int run_gui(const GuiOptions& o) {
             toolbar(s, worker, st, snap, fps);
             // A capture follows (a screenshot, a window frame): draw this very state.
             const bool exact = shooting || (s.exports.running && s.exports.window && worker.frame_awaiting_capture() > 0);
-            draw_viewport(s, snap, view, exact);
+            if (snap.serial > 0 && snap.dim == 3) view3d.draw(s, snap);
+            else draw_viewport(s, snap, view, exact);
             ImGui::End();
 
             ImGui::Render();

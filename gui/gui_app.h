@@ -13,11 +13,14 @@ struct GuiOptions {
     std::vector<std::string> overlays; // empty: target and J; else any of target, J, arrows, particles and one
                                        // field of pressure, sdf, speed
     std::string tab;                   // the side bar tab open at the start ("" : the first)
+    std::string camera;                // 3D: "AZ,EL[,DIST]" (degrees, degrees, metres); "" : fitted, 35, 22
 };
 
-// Applies an --overlays list to the view; InputError naming the word and the accepted ones.
+// Applies an --overlays list to the 2D and 3D views (in 3D, pressure, sdf and speed pick the
+// slice's field); InputError naming the word and the accepted ones.
 struct ViewOptions;
-void apply_overlays(const std::vector<std::string>& words, ViewOptions& view);
+struct View3DState;
+void apply_overlays(const std::vector<std::string>& words, ViewOptions& view, View3DState& view3);
 
 // Opens the 1280x800 window and runs until it is closed (or the screenshot is written). Returns the
 // exit code: 0; 1 when the simulation failed in screenshot mode; 2 without a display (one line

@@ -10,6 +10,7 @@ namespace aq::gui {
 LiveParams live_params(const app::SceneConfig& scene) {
     LiveParams p;
     p.fluid = scene.d2.params.fluid;
+    p.fluid3 = scene.d3.params.fluid;
     p.control = scene.control;
     return p;
 }
@@ -54,11 +55,6 @@ void fit_canvases(GuiState& s) {
     s.sketch.target_painted = s.sketch.source_painted = false;
     s.sketch.sent_revision = s.sketch.reset_revision = s.sketch.target.revision();
     ++s.sketch.generation;
-}
-
-void require_2d(const app::SceneConfig& scene, const std::string& origin) {
-    if (scene.dim != 2)
-        throw app::InputError(origin + ": the GUI shows 2D scenes so far (\"dim\": 2); run 3D scenes with `aquaform run`");
 }
 
 }  // namespace aq::gui

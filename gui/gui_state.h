@@ -4,6 +4,7 @@
 #pragma once
 #include "scene.h"
 #include "sim_worker.h"
+#include "camera3d.h"
 #include "sketch_canvas.h"
 #include "view_image.h"
 
@@ -21,6 +22,7 @@ struct SketchState {
     bool target_painted = false;       // the target canvas replaces the scene's target (live)
     bool source_painted = false;       // the source canvas replaces the scene's source (at Reset)
     Brush brush = Brush::Off;
+    bool brush_chosen = false;         // the Sketch tab sets the target brush the first time it opens
     bool eraser = false;
     float radius_px = 10;              // canvas pixels
     std::string image_path;            // Load image
@@ -33,6 +35,23 @@ struct SketchState {
     unsigned reset_revision = 0;       // the target canvas revision the last Reset built in
     bool stroke_active = false;
     Vec<2> last_point = Vec<2>::Zero(); // canvas pixels of the previous mouse sample
+};
+
+// The 3D view's camera and what it shows (gui/viewport3d.h).
+struct View3DState {
+    Camera3D camera;
+    bool fitted = false;               // the camera has been fitted to this scene's domain
+    bool target = true;                // the target, translucent
+    bool jump = true;                  // the surface coloured by J
+    SliceRequest slice;                // the slice plane (field None: no slice) and particles
+    std::string camera_text;           // --camera, applied after the first fit
+};
+
+// The Sketch tab's "Target mesh" picker of a 3D scene.
+struct MeshPick {
+    std::string path = "meshes/spot.obj";
+    int fit = 0;                       // 0 contain, 1 none
+    float margin = 0.1f;
 };
 
 struct ExportState {
@@ -59,7 +78,9 @@ struct GuiState {
     bool needs_reset = false;          // an edit that only a Reset applies (resolution, model, ...)
     bool live_dirty = false;           // a live parameter changed: send live_params(scene) to the worker
     ViewOptions view;
+    View3DState view3;
     SketchState sketch;
+    MeshPick mesh_pick;
     ExportState exports;
     PlotHistory plots;
     float speed = 0;                   // simulated s per wall s; 0: as fast as it goes
@@ -85,8 +106,5 @@ app::SceneConfig scene_with_sketches(const GuiState& s, const std::string& dir, 
 
 // New empty canvases with the domain's aspect, about 512 pixels along the longer side.
 void fit_canvases(GuiState& s);
-
-// The GUI shows 2D scenes so far: InputError naming `origin` otherwise.
-void require_2d(const app::SceneConfig& scene, const std::string& origin);
 
 }  // namespace aq::gui

@@ -7,7 +7,7 @@
 
 namespace aq::gui {
 
-bool control_widgets(ControlParams& c, FluidParams<2>& f, bool& needs_reset) {
+bool control_widgets(ControlParams& c, GfmVariant& gfm, bool& needs_reset) {
     static const char* const methods[] = {"jump (GFM pressure jump)", "potential (force baseline)",
                                           "feedback (force baseline)", "none"};
     static const char* const phases[] = {"liquid", "air (bubble mode)"};
@@ -40,7 +40,7 @@ bool control_widgets(ControlParams& c, FluidParams<2>& f, bool& needs_reset) {
                    "liquid's volume (SPEC §3)."))
         needs_reset = changed = true;
     section("ghost fluid method");
-    changed |= enum_combo("GFM variant", f.gfm, variants, 3,
+    changed |= enum_combo("GFM variant", gfm, variants, 3,
                           "Two-phase only (SPEC §2): variable-density GFM, classic (Liu et al. 2000), or modified "
                           "(uses the last step's [p_x]; can misbehave).");
     section("baselines' gains");
@@ -54,7 +54,8 @@ void control_panel(PanelContext& ctx) {
     GuiState& s = ctx.state;
     if (!s.scene.has_target() && !s.sketch.target_painted)
         ImGui::TextColored(ImVec4(0.9f, 0.6f, 0.2f, 1), "No target: paint one (Sketch) or open a scene with one.");
-    if (control_widgets(s.scene.control, s.scene.d2.params.fluid, s.needs_reset)) s.live_dirty = true;
+    GfmVariant& gfm = s.scene.dim == 3 ? s.scene.d3.params.fluid.gfm : s.scene.d2.params.fluid.gfm;
+    if (control_widgets(s.scene.control, gfm, s.needs_reset)) s.live_dirty = true;
     section("in use");
     const Snapshot& snap = ctx.snapshot;
     ImGui::Text("control %s, damping %.3g 1/s", snap.control_active ? "active" : "off", snap.damping);

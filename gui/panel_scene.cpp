@@ -11,7 +11,7 @@
 
 namespace aq::gui {
 
-bool fluid_widgets(FluidParams<2>& f, bool& needs_reset) {
+template <int D> bool fluid_widgets(FluidParams<D>& f, bool& needs_reset) {
     static const char* const models[] = {"free surface", "two-phase"};
     bool changed = false;
     int model = f.model == FluidModel::TwoPhase ? 1 : 0;
@@ -25,10 +25,19 @@ bool fluid_widgets(FluidParams<2>& f, bool& needs_reset) {
     changed |= real_slider("rho liquid", f.rho_liquid, 1, 1e4, "kg/m^3: liquid density", true);
     if (f.model == FluidModel::TwoPhase)
         changed |= real_slider("rho air", f.rho_air, 0.1, 1e3, "kg/m^3: air density (two-phase only)", true);
-    double g[2] = {f.gravity.x(), f.gravity.y()};
-    if (vec2_input("gravity", g, "m/s^2: gravity (x, y); Earth is (0, -9.81)")) {
-        f.gravity = Vec<2>(g[0], g[1]);
-        changed = true;
+    if constexpr (D == 2) {
+        double g[2] = {f.gravity.x(), f.gravity.y()};
+        if (vec2_input("gravity", g, "m/s^2: gravity (x, y); Earth is (0, -9.81)")) {
+            f.gravity = Vec<2>(g[0], g[1]);
+            changed = true;
+        }
+    } else {
+        double g[3] = {f.gravity.x(), f.gravity.y(), f.gravity.z()};
+        if (ImGui::InputScalarN("gravity", ImGuiDataType_Double, g, 3, nullptr, nullptr, "%.3g")) {
+            f.gravity = Vec<3>(g[0], g[1], g[2]);
+            changed = true;
+        }
+        tip("m/s^2: gravity (x, y, z); Earth is (0, -9.81, 0)");
     }
     changed |= real_slider("sigma", f.sigma, 0, 1, "N/m: surface tension (water-air 0.072)", false, "%.4f");
     changed |= real_slider("mu liquid", f.mu_liquid, 0, 10, "Pa s: liquid viscosity (water 0.001)", false, "%.4g");
@@ -37,15 +46,18 @@ bool fluid_widgets(FluidParams<2>& f, bool& needs_reset) {
     return changed;
 }
 
+template bool fluid_widgets<2>(FluidParams<2>&, bool&);
+template bool fluid_widgets<3>(FluidParams<3>&, bool&);
+
 namespace {
 
 void open_scene(GuiState& s, const std::string& path) {
     try {
         app::SceneConfig scene = app::load_scene(path);
-        require_2d(scene, path);
         s.scene = scene;
         s.scene_path = s.loaded_path = path;
         fit_canvases(s);
+        s.view3.fitted = false;  // a new domain: the 3D view fits it
         s.reset_requested = true;
         s.say("opened " + path);
     } catch (const std::exception& e) {
@@ -86,19 +98,29 @@ void scene_panel(PanelContext& ctx) {
 
     section("grid");
     int n = s.scene.res[0];
-    if (int_slider("resolution", n, 16, 512, "cells along x (y follows the domain's aspect); applies at Reset")) {
-        // Cells stay square (the parser requires it): the height is rounded to whole cells.
+    const bool three = s.scene.dim == 3;
+    if (int_slider("resolution", n, 16, three ? 160 : 512,
+                   three ? "cells along x (y and z follow the domain's aspect); applies at Reset"
+                         : "cells along x (y follows the domain's aspect); applies at Reset")) {
+        // Cells stay cubic (the parser requires it): the other sides are rounded to whole cells.
         const double h = s.scene.size[0] / n;
         s.scene.res[0] = n;
-        s.scene.res[1] = std::max(1, int(std::lround(s.scene.size[1] / h)));
-        s.scene.size[1] = s.scene.res[1] * h;
+        for (size_t a = 1; a < s.scene.res.size(); ++a) {
+            s.scene.res[a] = std::max(1, int(std::lround(s.scene.size[a] / h)));
+            s.scene.size[a] = s.scene.res[a] * h;
+        }
         s.needs_reset = true;
     }
-    ImGui::Text("%d x %d cells, h = %.4g m, domain %.3g x %.3g m", s.scene.res[0], s.scene.res[1],
-                s.scene.size[0] / s.scene.res[0], s.scene.size[0], s.scene.size[1]);
+    if (three)
+        ImGui::Text("%d x %d x %d cells, h = %.4g m, domain %.3g x %.3g x %.3g m", s.scene.res[0], s.scene.res[1],
+                    s.scene.res[2], s.scene.size[0] / s.scene.res[0], s.scene.size[0], s.scene.size[1], s.scene.size[2]);
+    else
+        ImGui::Text("%d x %d cells, h = %.4g m, domain %.3g x %.3g m", s.scene.res[0], s.scene.res[1],
+                    s.scene.size[0] / s.scene.res[0], s.scene.size[0], s.scene.size[1]);
 
     section("fluid");
-    if (fluid_widgets(s.scene.d2.params.fluid, s.needs_reset)) s.live_dirty = true;
+    if (three ? fluid_widgets(s.scene.d3.params.fluid, s.needs_reset) : fluid_widgets(s.scene.d2.params.fluid, s.needs_reset))
+        s.live_dirty = true;
 
     section("pressure");
     static const char* const solvers[] = {"multigrid PCG", "MIC(0) PCG"};

@@ -1,7 +1,10 @@
 // The "Sketch" panel: paint the target (live: its SDF follows the strokes) and the source liquid
 // (used at Reset) with a brush or an eraser, load an image into a canvas, save a canvas as PNG.
 #include "panels.h"
+#include "scene_meshes.h"
 #include "widgets.h"
+
+#include <nlohmann/json.hpp>
 
 #include <imgui.h>
 #include <imgui_stdlib.h>
@@ -22,9 +25,55 @@ void mark_painted(GuiState& s, Brush b) {
 
 }  // namespace
 
+// 3D: the target is a mesh file; pick one, with its fit and margin, and Reset.
+void mesh_target_panel(GuiState& s) {
+    ImGui::PushTextWrapPos(0);
+    ImGui::TextUnformatted("3D targets come from meshes: an OBJ, glTF or GLB file. The liquid flows into the one "
+                           "picked here from the next Reset.");
+    ImGui::PopTextWrapPos();
+    section("target mesh");
+    MeshPick& m = s.mesh_pick;
+    ImGui::InputText("file", &m.path);
+    tip("A mesh file (.obj, .gltf, .glb); relative paths are relative to the folder aquaform was started in");
+    static const char* const fits[] = {"contain", "none"};
+    ImGui::Combo("fit", &m.fit, fits, 2);
+    tip("contain: scaled and centred to fill the domain less the margin; none: the file's coordinates are metres");
+    ImGui::SliderFloat("margin", &m.margin, 0, 0.45f, "%.2f");
+    tip("contain: the fraction of the domain left free on each side");
+    if (ImGui::Button("Use as target")) {
+        try {
+            const app::Json item = {{"mesh", m.path}, {"fit", fits[m.fit]}, {"margin", m.margin}};
+            app::SceneItem<3> target;
+            target.mesh = app::parse_mesh_item("the Sketch tab", ".", item, "target", target.subtract);
+            std::vector<std::string> warnings;
+            app::load_item_mesh<3>(s.scene, *target.mesh, "target", warnings);  // a broken file fails here
+            s.scene.d3.target = {target};
+            s.reset_requested = true;
+            s.say(warnings.empty() ? "target: " + target.mesh->path : "warning: " + warnings.front(), !warnings.empty());
+        } catch (const std::exception& e) {
+            s.say(e.what(), true);
+        }
+    }
+    tip("Read the mesh and Reset with it as the target (its problems are said in the status line)");
+    ImGui::SameLine();
+    if (ImGui::Button("Clear target")) {
+        s.scene.d3.target.clear();
+        s.reset_requested = true;
+    }
+    tip("No target: the liquid moves freely from the next Reset");
+}
+
 void sketch_panel(PanelContext& ctx) {
     GuiState& s = ctx.state;
+    if (s.scene.dim == 3) {
+        mesh_target_panel(s);
+        return;
+    }
     SketchState& k = s.sketch;
+    if (!k.brush_chosen) {  // a first drag in the view paints the target
+        k.brush = Brush::Target;
+        k.brush_chosen = true;
+    }
     int brush = static_cast<int>(k.brush);
     ImGui::TextUnformatted("Brush (left mouse button in the view):");
     ImGui::RadioButton("off", &brush, 0);

@@ -21,7 +21,7 @@ struct Panel {
     void (*draw)(PanelContext&);
 };
 
-// The tabs of the side bar, in order. Later issues (3D view, Morph, Relaxed, Waves) add entries here.
+// The tabs of the side bar, in order (the Morph, Relaxed and Waves panels will join them).
 const std::vector<Panel>& panels();
 
 void scene_panel(PanelContext& ctx);    // panel_scene.cpp
@@ -32,7 +32,7 @@ void plots_panel(PanelContext& ctx);    // panel_output.cpp: always shown under 
 
 // Widgets over one struct each; true when a value changed. needs_reset is set when the change
 // takes effect only when the simulation is built again.
-bool fluid_widgets(FluidParams<2>& f, bool& needs_reset);
-bool control_widgets(ControlParams& c, FluidParams<2>& f, bool& needs_reset);
+template <int D> bool fluid_widgets(FluidParams<D>& f, bool& needs_reset);
+bool control_widgets(ControlParams& c, GfmVariant& gfm, bool& needs_reset);
 
 }  // namespace aq::gui

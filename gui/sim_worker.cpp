@@ -3,6 +3,7 @@
 
 #include "air_pockets.h"
 #include "level_set.h"
+#include "marching_cubes.h"
 #include "overlap.h"
 #include "scene_fields.h"
 
@@ -23,6 +24,117 @@ double now_s() {
 }
 
 constexpr double k_publish_interval = 0.02;  // s: the window redraws at most about this often anyway
+
+}  // namespace
+
+// The Session behind the window, whichever its dimension: what the worker's loop needs of it.
+class SessionBox {
+public:
+    virtual ~SessionBox() = default;
+    virtual bool finished() const = 0;
+    virtual Real time() const = 0;
+    virtual bool step() = 0;
+    virtual int frame() const = 0;
+    virtual const std::vector<StepMetrics>& metrics() const = 0;
+    virtual const app::SceneConfig& scene() const = 0;
+    virtual void write_frame(const std::string& dir, int n) const = 0;
+    virtual void apply_live(const LiveParams& live) = 0;
+    // 2D: a painted target, levelled to the controlled volume (InputError in 3D).
+    virtual void set_painted_target(const CellField<2>& target) = 0;
+    virtual void fill(Snapshot& snap, const SliceRequest& request) = 0;
+};
+
+namespace {
+
+template <int D> class SessionOf final : public SessionBox {
+public:
+    explicit SessionOf(const app::SceneConfig& scene) : session_(scene) {}
+    bool finished() const override { return session_.finished(); }
+    Real time() const override { return session_.time(); }
+    bool step() override { return session_.step(); }
+    int frame() const override { return session_.frame(); }
+    const std::vector<StepMetrics>& metrics() const override { return session_.metrics(); }
+    const app::SceneConfig& scene() const override { return session_.scene(); }
+    void write_frame(const std::string& dir, int n) const override { session_.write_frame(dir, n); }
+
+    void apply_live(const LiveParams& live) override {
+        LiquidSolver<D>& solver = session_.solver();
+        // The model stays: a switch between free surface and two-phase needs a new Session.
+        const FluidModel model = solver.params().fluid.model;
+        if constexpr (D == 2) solver.params().fluid = live.fluid;
+        else solver.params().fluid = live.fluid3;
+        solver.params().fluid.model = model;
+        // match_volume is applied once, at set-up; the phase decides what the target was
+        // levelled for. Both need a new Session.
+        const MatchVolume match = solver.params().control.match_volume;
+        const ControlPhase phase = solver.params().control.phase;
+        solver.params().control = live.control;
+        solver.params().control.match_volume = match;
+        solver.params().control.phase = phase;
+    }
+
+    void set_painted_target(const CellField<2>& target) override {
+        if constexpr (D == 2) {
+            LiquidSolver<2>& solver = session_.solver();
+            // The controlled phase's volume now: the liquid, or in bubble mode the enclosed air.
+            const Real volume = solver.bubble_mode() ? liquid_volume(pocket_field(solver.phi(), solver.pockets()))
+                                                     : liquid_volume(solver.phi());
+            const CellField<2> levelled = app::levelled_target(target, volume);
+            // The metrics measure the shape the liquid can fill, the one the view outlines.
+            solver.set_target(levelled);
+            solver.set_control_target(levelled);
+            session_.update_limits();  // the window's warnings describe the painted target
+        } else {
+            (void)target;
+            throw app::InputError("a 3D scene's target comes from a mesh (the Sketch tab's Target mesh), not a painting");
+        }
+    }
+
+    void fill(Snapshot& snap, const SliceRequest& request) override {
+        const LiquidSolver<D>& s = session_.solver();
+        snap.dim = D;
+        if constexpr (D == 2) {
+            const GridShape<2>& g = s.grid();
+            snap.phi = s.phi();
+            snap.pressure = s.pressure();
+            snap.jump = s.interface_jump();
+            if (const CellField<2>* target = s.control_target()) snap.target = *target;
+            else if (const CellField<2>* metric_target = s.target()) snap.target = *metric_target;
+            snap.velocity.resize(g.n_cells());
+            const FaceField<2>& u = s.velocity();
+            for_each_cell(g, [&](const IVec<2>& c, Index i) {
+                Vec<2> v;
+                for (int a = 0; a < 2; ++a) {
+                    IVec<2> up = c;
+                    up[a] += 1;
+                    v[a] = 0.5 * (u(a, c) + u(a, up));
+                }
+                snap.velocity[i] = v;
+            });
+            snap.particles = s.particles().positions();
+            snap.particle_signs.assign(s.particles().signs().begin(), s.particles().signs().end());
+        } else {
+            // The target's surface is made once a session: it does not move.
+            const CellField<3>* target = s.control_target() ? s.control_target() : s.target();
+            if (target && !target_surface_) target_surface_ = std::make_shared<SimplexMesh<3>>(sim3d::marching_cubes(*target));
+            snap.view3 = extract_view3d(s, request, target_surface_);
+        }
+        snap.frame = session_.frame();
+        snap.n_frames = session_.n_frames();
+        snap.t = session_.time();
+        snap.steps = s.steps();
+        snap.control_active = s.control_active();
+        snap.damping = s.damping_rate();
+        snap.volume_ratio = session_.volume_ratio();
+        snap.gravity_note = app::gravity_note(session_);
+        snap.limits = session_.warnings();
+        snap.limits_status = app::limits_status(session_.limits());
+    }
+
+private:
+    app::Session<D> session_;
+    std::shared_ptr<const SimplexMesh<3>> target_surface_;
+};
 
 }  // namespace
 
@@ -99,6 +211,16 @@ void SimWorker::set_target(const CellField<2>& target) {
     wake_.notify_all();
 }
 
+void SimWorker::set_view3d(const SliceRequest& request) {
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (request == slice_request_) return;
+        slice_request_ = request;
+        slice_changed_ = true;
+    }
+    wake_.notify_all();
+}
+
 void SimWorker::export_clean(const std::string& dir, int every) {
     std::lock_guard<std::mutex> lock(mutex_);
     export_dir_ = dir;
@@ -156,7 +278,9 @@ void SimWorker::fail(const std::string& what) {
 
 bool SimWorker::build(const app::SceneConfig& scene) {
     try {
-        auto session = std::make_unique<app::Session<2>>(scene);
+        std::unique_ptr<SessionBox> session;
+        if (scene.dim == 3) session = std::make_unique<SessionOf<3>>(scene);
+        else session = std::make_unique<SessionOf<2>>(scene);
         session_ = std::move(session);
     } catch (const std::exception& e) {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -189,37 +313,14 @@ void SimWorker::publish(bool force) {
     const double t = now_s();
     if (!force && t - last_publish_ < k_publish_interval) return;
     last_publish_ = t;
-    const LiquidSolver<2>& s = session_->solver();
-    const GridShape<2>& g = s.grid();
+    SliceRequest request;
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        request = slice_request_;
+        slice_changed_ = false;
+    }
     Snapshot snap;
-    snap.phi = s.phi();
-    snap.pressure = s.pressure();
-    snap.jump = s.interface_jump();
-    if (const CellField<2>* target = s.control_target()) snap.target = *target;
-    else if (const CellField<2>* metric_target = s.target()) snap.target = *metric_target;
-    snap.velocity.resize(g.n_cells());
-    const FaceField<2>& u = s.velocity();
-    for_each_cell(g, [&](const IVec<2>& c, Index i) {
-        Vec<2> v;
-        for (int a = 0; a < 2; ++a) {
-            IVec<2> up = c;
-            up[a] += 1;
-            v[a] = 0.5 * (u(a, c) + u(a, up));
-        }
-        snap.velocity[i] = v;
-    });
-    snap.particles = s.particles().positions();
-    snap.particle_signs.assign(s.particles().signs().begin(), s.particles().signs().end());
-    snap.frame = session_->frame();
-    snap.n_frames = session_->n_frames();
-    snap.t = session_->time();
-    snap.steps = s.steps();
-    snap.control_active = s.control_active();
-    snap.damping = s.damping_rate();
-    snap.volume_ratio = session_->volume_ratio();
-    snap.gravity_note = app::gravity_note(*session_);
-    snap.limits = session_->warnings();
-    snap.limits_status = app::limits_status(session_->limits());
+    session_->fill(snap, request);
 
     std::lock_guard<std::mutex> lock(mutex_);
     snap.serial = snapshot_.serial + 1;
@@ -241,7 +342,7 @@ void SimWorker::run() {
         std::optional<app::SceneConfig> load;
         std::optional<LiveParams> live;
         std::optional<CellField<2>> target;
-        bool step_now = false;
+        bool step_now = false, slice_changed = false;
         double speed = 0;
         {
             std::unique_lock<std::mutex> lock(mutex_);
@@ -249,13 +350,14 @@ void SimWorker::run() {
             // the window's capture of the last frame).
             wake_.wait_for(lock, std::chrono::milliseconds(100), [&] {
                 const bool can_step = session_ && !session_->finished() && awaiting_capture_ == 0;
-                return quit_ || pending_load_ || pending_live_ || pending_target_ ||
+                return quit_ || pending_load_ || pending_live_ || pending_target_ || slice_changed_ ||
                        (can_step && (playing_ || step_request_));
             });
             if (quit_) return;
             load.swap(pending_load_);
             live.swap(pending_live_);
             target.swap(pending_target_);
+            slice_changed = slice_changed_;
             const bool can_step = session_ && !session_->finished() && awaiting_capture_ == 0;
             step_now = can_step && (playing_ || step_request_);
             speed = speed_;
@@ -273,39 +375,20 @@ void SimWorker::run() {
             continue;  // commands of the old session die with it
         }
         if (!session_) continue;
-        LiquidSolver<2>& solver = session_->solver();
-        if (live) {
-            // The model stays: a switch between free surface and two-phase needs a new Session.
-            const FluidModel model = solver.params().fluid.model;
-            solver.params().fluid = live->fluid;
-            solver.params().fluid.model = model;
-            // match_volume is applied once, at set-up; the phase decides what the target was
-            // levelled for. Both need a new Session.
-            const MatchVolume match = solver.params().control.match_volume;
-            const ControlPhase phase = solver.params().control.phase;
-            solver.params().control = live->control;
-            solver.params().control.match_volume = match;
-            solver.params().control.phase = phase;
-        }
+        if (live) session_->apply_live(*live);
         // A target computed for the grid of an earlier session (a Reset changed the resolution
         // while it was being computed) is dropped; the window computes it again for this grid.
-        if (target && target->shape.res != solver.grid().res) target.reset();
+        if (target && (session_->scene().dim != 2 || target->shape.res != session_->scene().grid<2>().res)) target.reset();
         if (target) {
             try {
-                // The controlled phase's volume now: the liquid, or in bubble mode the enclosed air.
-                const Real volume = solver.bubble_mode() ? liquid_volume(pocket_field(solver.phi(), solver.pockets()))
-                                                         : liquid_volume(solver.phi());
-                const CellField<2> levelled = app::levelled_target(*target, volume);
-                // The metrics measure the shape the liquid can fill, the one the view outlines.
-                solver.set_target(levelled);
-                solver.set_control_target(levelled);
-                session_->update_limits();  // the window's warnings describe the painted target
+                session_->set_painted_target(*target);
             } catch (const std::exception& e) {
                 std::lock_guard<std::mutex> lock(mutex_);
                 fail(std::string("the painted target: ") + e.what());
             }
             publish(true);
         }
+        if (slice_changed && !target) publish(true);  // the window's new slice, also while paused
         if (!step_now) continue;
         if (speed > 0) {
             // Ahead of real time x speed: wait instead of stepping (short sleeps keep commands snappy).

@@ -5,6 +5,7 @@
 #include "scene.h"
 #include "session.h"
 #include "step_metrics.h"
+#include "view3d.h"
 
 #include <condition_variable>
 #include <memory>
@@ -16,9 +17,12 @@
 
 namespace aq::gui {
 
-// What the viewport draws, copied from the solver after a step.
+// What the viewport draws, copied from the solver after a step. A 2D scene fills the fields; a 3D
+// one fills view3 (its surfaces and slice) and leaves the 2D fields empty.
 struct Snapshot {
     unsigned serial = 0;                    // increases with every copy; 0: nothing yet
+    int dim = 2;
+    View3D view3;                           // dim 3
     CellField<2> phi, pressure, jump;       // m, Pa, Pa (jump: SPEC §2's J at the interface cells)
     std::optional<CellField<2>> target;     // what the control aims at (the levelled target)
     std::vector<Vec<2>> velocity;           // m/s at the cell centres
@@ -37,7 +41,8 @@ struct Snapshot {
 
 // The solver parameters that change without a reset: applied between two steps.
 struct LiveParams {
-    FluidParams<2> fluid;
+    FluidParams<2> fluid;                   // 2D scenes
+    FluidParams<3> fluid3;                  // 3D scenes
     ControlParams control;
 };
 
@@ -53,6 +58,8 @@ struct WorkerStatus {
     std::string clean_export_dir;           // where clean frames go ("" = not exporting)
     int clean_frames_written = 0;
 };
+
+class SessionBox;  // the worker's Session, 2D or 3D (sim_worker.cpp)
 
 class SimWorker {
 public:
@@ -74,6 +81,8 @@ public:
     // A painted target replaces the control and metrics target at once, shifted to the level that
     // encloses the liquid's current volume (match_volume "target"), so the liquid can fill it.
     void set_target(const CellField<2>& target);
+    // 3D: the slice (field, axis, position) and whether particles are copied into the snapshots.
+    void set_view3d(const SliceRequest& request);
     // Clean frames: Session::write_frame into DIR/frames every `every` landed frames ("" stops).
     void export_clean(const std::string& dir, int every);
     // Window frames: after each landed frame that is a multiple of `every`, the worker waits until
@@ -103,6 +112,8 @@ private:
     std::optional<app::SceneConfig> pending_load_;
     std::optional<LiveParams> pending_live_;
     std::optional<CellField<2>> pending_target_;
+    SliceRequest slice_request_;
+    bool slice_changed_ = false;
     bool playing_ = false;
     bool step_request_ = false;
     double speed_ = 0;
@@ -113,7 +124,7 @@ private:
     int awaiting_capture_ = 0;
 
     // State (session_ only on the worker thread; the rest under mutex_).
-    std::unique_ptr<app::Session<2>> session_;
+    std::unique_ptr<SessionBox> session_;
     Snapshot snapshot_;
     WorkerStatus status_;
     std::vector<StepMetrics> history_;

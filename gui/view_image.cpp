@@ -141,7 +141,8 @@ cv::Mat compose_view(const Snapshot& s, const ViewOptions& o, const cv::Mat& tar
         }
     }
 
-    // Painted sketches: tinted where painted, so the stroke shows before the SDF catches up.
+    // Painted sketches, so the stroke shows before the SDF catches up: a strong outline along the
+    // stroke's edge and a light tint inside, so the liquid under a painted target keeps its blue.
     const auto tint = [&](const cv::Mat& canvas, const Rgb& colour) {
         if (canvas.empty()) return;
         cv::Mat w;
@@ -150,7 +151,8 @@ cv::Mat compose_view(const Snapshot& s, const ViewOptions& o, const cv::Mat& tar
             const float* wr = w.ptr<float>(r);
             cv::Vec4b* out = rgba.ptr<cv::Vec4b>(r);
             for (int c = 0; c < rgba.cols; ++c)
-                if (wr[c] > 0) blend_into(out[c], colour, 0.45 * wr[c]);
+                if (wr[c] > 0.2f && wr[c] < 0.8f) blend_into(out[c], colour, 0.9);
+                else if (wr[c] > 0) blend_into(out[c], colour, 0.15 * wr[c]);
         }
     };
     tint(target_canvas, Rgb{236, 92, 28});

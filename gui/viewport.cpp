@@ -51,9 +51,11 @@ bool same_picture(const ViewOptions& a, const ViewOptions& b) {
     return a.field == b.field && a.target_outline == b.target_outline && a.particles == b.particles;
 }
 
-enum class Map { Diverging, Jump, Sequential };
+using Map = ColourMap;
 
-void colour_bar(ImDrawList* dl, ImVec2 at, const char* label, double range, Map map) {
+}  // namespace
+
+void colour_bar(ImDrawList* dl, const ImVec2& at, const char* label, double range, ColourMap map) {
     const bool diverging = map != Map::Sequential;
     const float w = 140, h = 10;
     for (int i = 0; i < 28; ++i) {
@@ -69,6 +71,8 @@ void colour_bar(ImDrawList* dl, ImVec2 at, const char* label, double range, Map 
                       IM_COL32(255, 255, 255, 200));
     dl->AddText(ImVec2(at.x + 2, at.y + h + 1), IM_COL32(20, 20, 20, 255), text);
 }
+
+namespace {
 
 void refresh(GuiState& s, const Snapshot& snap, ViewCache& cache, bool exact) {
     const bool new_state = cache.serial != snap.serial;

@@ -4,7 +4,14 @@
 #include "gui_state.h"
 #include "view_image.h"
 
+struct ImDrawList;
+struct ImVec2;
+
 namespace aq::gui {
+
+// A colour bar with its label and range, as the 2D and 3D views draw them in their corner.
+enum class ColourMap { Diverging, Jump, Sequential };
+void colour_bar(ImDrawList* dl, const ImVec2& at, const char* label, double range, ColourMap map);
 
 class ViewTexture {
 public:

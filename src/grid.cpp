@@ -107,6 +107,21 @@ template <int D> Real max_face_speed(const FaceField<D>& u) {
     return finite ? m : std::numeric_limits<Real>::quiet_NaN();
 }
 
+CellField<2> axis_slice(const CellField<3>& f, int axis, int index) {
+    const GridShape<3>& g = f.shape;
+    const IVec<2> uv = slice_axes(axis);
+    CellField<2> out(GridShape<2>(IVec<2>(g.res[uv[0]], g.res[uv[1]]), g.h, Vec<2>(g.origin[uv[0]], g.origin[uv[1]])));
+    index = std::clamp(index, 0, g.res[axis] - 1);
+    for_each_cell(out.shape, [&](const IVec<2>& c, Index i) {
+        IVec<3> q;
+        q[axis] = index;
+        q[uv[0]] = c[0];
+        q[uv[1]] = c[1];
+        out[i] = f(q);
+    });
+    return out;
+}
+
 template struct GridShape<2>;
 template struct GridShape<3>;
 template std::vector<char> dilate_box<2>(const IVec<2>&, const std::vector<char>&, int);

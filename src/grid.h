@@ -167,6 +167,13 @@ inline void face_cells(const IVec<D>& res, int a, const IVec<D>& c, Index& lo, I
 // Largest |u| over the faces; NaN if any face is not finite (std::max would silently drop it).
 template <int D> Real max_face_speed(const FaceField<D>& u);
 
+// The plane of cells at `index` across `axis` of a 3D field, as a 2D field whose x and y are the
+// other two axes in the order that reads upright with y up: (x, y) across z, (z, y) across x,
+// (x, z) across y. Its cells keep h, and its origin is the plane's in those two axes.
+CellField<2> axis_slice(const CellField<3>& f, int axis, int index);
+// The two axes a slice across `axis` shows, as axis_slice orders them.
+inline IVec<2> slice_axes(int axis) { return IVec<2>(axis == 0 ? 2 : 0, axis == 1 ? 2 : 1); }
+
 // The cells within `radius` cells (Chebyshev) of a marked cell of a grid of resolution res, the
 // marked ones included (mask: one char a cell, flat index); a negative radius counts as 0.
 template <int D> std::vector<char> dilate_box(const IVec<D>& res, const std::vector<char>& mask, int radius);

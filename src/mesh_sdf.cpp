@@ -106,7 +106,7 @@ template <int D> CellField<D> mesh_sdf(const MeshQuery<D>& query, const GridShap
         }
         IVec<D> c0, c1;
         if (!cell_range<D>(grid, lo - Vec<D>::Constant(band), hi + Vec<D>::Constant(band), c0, c1)) continue;
-        for_each_in_box<D>(c0, c1 + IVec<D>::Ones(), [&](const IVec<D>& c) { candidate[size_t(grid.index(c))] = 1; });
+        for_each_in_box<D>(c0, c1, [&](const IVec<D>& c) { candidate[size_t(grid.index(c))] = 1; });
     }
     std::vector<Index> near;
     for (Index i = 0; i < n; ++i)
