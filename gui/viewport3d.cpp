@@ -39,7 +39,7 @@ void main() {
     vec3 L = normalize(vec3(0.35, 1.0, 0.55));
     float d = max(dot(N, L), 0.0);
     float s = pow(max(dot(N, normalize(L + V)), 0.0), 48.0);
-    frag = vec4(c * (0.28 + 0.55 * d + 0.2 * max(dot(N, V), 0.0)) + 0.25 * s, alpha);
+    frag = vec4(c * (0.35 + 0.5 * d + 0.2 * max(dot(N, V), 0.0)) + 0.25 * s, alpha);
 })";
 // Lines, points and the floor: a colour per vertex, no light.
 const char* const k_plain_vs = R"(#version 330 core
@@ -363,7 +363,7 @@ struct Viewport3D::Gl {
             glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
             glDepthMask(GL_FALSE);
             glUseProgram(shaded);
-            glUniform1f(glGetUniformLocation(shaded, "alpha"), 0.33f);
+            glUniform1f(glGetUniformLocation(shaded, "alpha"), 0.4f);
             target.draw(GL_TRIANGLES);
             glDepthMask(GL_TRUE);
             glDisable(GL_BLEND);

@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <set>
+#include <string>
 
 namespace {
 
@@ -27,11 +28,49 @@ double liquid_fraction(const cv::Mat& bgr) {
     return double(n) / double(bgr.total());
 }
 
+// 3D screenshots (--3d A B): in the view, the shaded liquid (blue, in many shades) and the
+// translucent target (orange) are both there, and two cameras give different pictures.
+int check_3d(const char* path_a, const char* path_b) {
+    const cv::Mat a = cv::imread(path_a, cv::IMREAD_COLOR), b = cv::imread(path_b, cv::IMREAD_COLOR);
+    if (a.empty() || b.empty()) {
+        std::fprintf(stderr, "gui_screenshot_check: cannot read %s or %s\n", path_a, path_b);
+        return 1;
+    }
+    check(a.cols == 1280 && a.rows == 800 && b.size() == a.size(), "window size (1280x800)", a.cols);
+    if (failures) return 1;
+    const cv::Rect view(440, 100, 830, 690);
+    for (const cv::Mat* m : {&a, &b}) {
+        int blue = 0, orange = 0;
+        std::set<int> shades;
+        for (int r = view.y; r < view.y + view.height; ++r)
+            for (int c = view.x; c < view.x + view.width; ++c) {
+                const cv::Vec3b p = m->at<cv::Vec3b>(r, c);  // B, G, R
+                if (p[0] > p[2] + 50 && p[0] > p[1]) {
+                    ++blue;
+                    shades.insert(p[0] / 4);
+                }
+                if (p[2] > p[0] + 40 && p[2] > p[1]) ++orange;
+            }
+        const double n = double(view.area());
+        check(blue / n > 0.01, "view shows the liquid (blue fraction > 0.01)", blue / n);
+        check(shades.size() > 15, "the liquid is shaded (distinct blue levels > 15)", double(shades.size()));
+        check(orange / n > 0.005, "view shows the target (orange fraction > 0.005)", orange / n);
+    }
+    cv::Mat diff, grey;
+    cv::absdiff(a(view), b(view), diff);
+    cv::cvtColor(diff, grey, cv::COLOR_BGR2GRAY);
+    const double changed = double(cv::countNonZero(grey > 30)) / double(grey.total());
+    check(changed > 0.02, "the two cameras' views differ (> 2 % of the pixels)", changed);
+    std::printf("%s\n", failures ? "gui_screenshot_check --3d: FAILED" : "gui_screenshot_check --3d: passed");
+    return failures ? 1 : 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+    if (argc == 4 && std::string(argv[1]) == "--3d") return check_3d(argv[2], argv[3]);
     if (argc != 3) {
-        std::fprintf(stderr, "usage: gui_screenshot_check EARLY.png LATE.png\n");
+        std::fprintf(stderr, "usage: gui_screenshot_check EARLY.png LATE.png | --3d A.png B.png\n");
         return 2;
     }
     const cv::Mat early = cv::imread(argv[1], cv::IMREAD_COLOR), late = cv::imread(argv[2], cv::IMREAD_COLOR);

@@ -54,3 +54,19 @@ run_gui --screenshot "$out/overlays.png" --frames 12 --overlays arrows,pressure 
 if cmp -s "$out/late.png" "$out/overlays.png"; then echo "FAIL: --overlays and --tab changed nothing"; exit 1; fi
 echo "gui: --overlays arrows,pressure --tab Sketch gives a different picture"
 
+
+# 3D: a mesh target scene, two cameras; the liquid and the cow both visible and shaded, and the
+# views differ. A bad --camera is bad input.
+scene3d="$(dirname "$0")/../scenes/spot_3d.json"
+rm -f "$out/spot_a.png" "$out/spot_b.png"
+run_gui "$scene3d" --screenshot "$out/spot_a.png" --frames 6 --overlays target --camera 35,22
+run_gui "$scene3d" --screenshot "$out/spot_b.png" --frames 6 --overlays target --camera 200,30
+"$check" --3d "$out/spot_a.png" "$out/spot_b.png"
+set +e
+msg=$(run_gui "$scene3d" --camera 10,120 --screenshot "$out/never.png" --frames 1 2>&1)
+code=$?
+set -e
+echo "gui --camera 10,120: exit $code: $msg"
+[ "$code" -eq 2 ] || { echo "FAIL: expected exit 2 for a bad --camera"; exit 1; }
+grep -q "AZ,EL" <<<"$msg" || { echo "FAIL: the message should say what --camera takes"; exit 1; }
+echo "gui_smoke: passed"
