@@ -9,6 +9,10 @@
 
 namespace aq::gui {
 
+namespace {
+constexpr size_t k_max_particles = 40000;
+}  // namespace
+
 int slice_index(const IVec<3>& res, int axis, float position) {
     const int n = res[std::clamp(axis, 0, 2)];
     return std::clamp(int(std::floor(position * n)), 0, n - 1);
@@ -59,11 +63,21 @@ View3D extract_view3d(const LiquidSolver<3>& solver, const SliceRequest& request
     v.slice_index = slice_index(g.res, request.axis, request.position);
     if (request.field != SliceField::None) {
         const CellField<3> f = slice_source(solver, request.field);
-        if (!f.data.empty()) v.slice = axis_slice(f, request.axis, v.slice_index);
+        if (!f.data.empty()) {
+            v.slice = axis_slice(f, request.axis, v.slice_index);
+            v.slice_phi = axis_slice(solver.phi(), request.axis, v.slice_index);
+        }
     }
     if (request.particles) {
-        v.particles = solver.particles().positions();
-        v.particle_signs.assign(solver.particles().signs().begin(), solver.particles().signs().end());
+        // At most k_max_particles, evenly picked: a 64^3 run has hundreds of thousands, and the
+        // window would spend its frames copying and drawing points it cannot tell apart.
+        const auto& x = solver.particles().positions();
+        const auto& sign = solver.particles().signs();
+        const size_t every = std::max<size_t>(1, (x.size() + k_max_particles - 1) / k_max_particles);
+        for (size_t i = 0; i < x.size(); i += every) {
+            v.particles.push_back(x[i]);
+            v.particle_signs.push_back(static_cast<signed char>(sign[i]));
+        }
     }
     return v;
 }

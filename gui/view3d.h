@@ -34,7 +34,8 @@ struct View3D {
     SliceRequest slice_request;                    // what `slice` shows
     int slice_index = 0;                           // the cell plane along slice_request.axis
     CellField<2> slice;                            // the field on that plane (no cells: none asked)
-    std::vector<Vec<3>> particles;                 // m, when asked
+    CellField<2> slice_phi;                        // the liquid's phi on the same plane
+    std::vector<Vec<3>> particles;                 // m, when asked: at most 40000, evenly picked
     std::vector<signed char> particle_signs;
 };
 

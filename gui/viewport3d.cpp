@@ -25,14 +25,20 @@ const char* const k_shaded_vs = R"(#version 330 core
 layout(location = 0) in vec3 pos;
 layout(location = 1) in vec3 nrm;
 layout(location = 2) in vec3 col;
-uniform mat4 mvp;
+uniform mat4 mvp; uniform vec3 eye; uniform float push;
 out vec3 n; out vec3 c; out vec3 w;
-void main() { gl_Position = mvp * vec4(pos, 1.0); n = nrm; c = col; w = pos; })";
+void main() {
+    // push > 0 moves the surface away from the eye (the target by about a cell), so where the
+    // liquid fills the target the liquid shows and the target only where it is clearly in front.
+    vec3 p = pos + push * normalize(pos - eye);
+    gl_Position = mvp * vec4(p, 1.0); n = nrm; c = col; w = pos;
+})";
 const char* const k_shaded_fs = R"(#version 330 core
 in vec3 n; in vec3 c; in vec3 w;
-uniform vec3 eye; uniform float alpha;
+uniform vec3 eye; uniform float alpha; uniform vec4 clip;
 out vec4 frag;
 void main() {
+    if (dot(clip.xyz, w) + clip.w > 0.0) discard;  // the side of the slice towards the eye
     vec3 N = normalize(n);
     vec3 V = normalize(eye - w);
     if (dot(N, V) < 0.0) N = -N;
@@ -60,7 +66,11 @@ out vec2 t;
 void main() { gl_Position = mvp * vec4(pos, 1.0); t = uv; })";
 const char* const k_tex_fs = R"(#version 330 core
 in vec2 t; uniform sampler2D tex; uniform float alpha; out vec4 frag;
-void main() { frag = vec4(texture(tex, t).rgb, alpha); })";
+void main() {
+    vec4 c = texture(tex, t);
+    if (c.a < 0.5) discard;  // the air of a pressure or J slice: the liquid behind shows through
+    frag = vec4(c.rgb, alpha);
+})";
 
 GLuint compile(GLenum kind, const char* text) {
     const GLuint s = glCreateShader(kind);
@@ -179,7 +189,9 @@ struct Viewport3D::Gl {
     GLuint shaded = 0, plain = 0, textured = 0;
     GLuint fbo = 0, colour = 0, depth = 0;
     int width = 0, height = 0;
-    Buffer liquid, target, box, floor, slice, particles;
+    Buffer liquid, target, box, floor, slice, slice_edge, particles;
+    int slice_axis = 2;
+    float slice_at = 0;
     GLuint slice_tex = 0;
     unsigned serial = 0;
     bool jump_coloured = false;
@@ -275,7 +287,10 @@ struct Viewport3D::Gl {
                                    : slice_field == SliceField::Jump ? jump_colour(x, slice_range)
                                                                      : diverging_colour(x, slice_range);
                     for (int k = 0; k < 3; ++k) px[size_t(i) * 4 + size_t(k)] = c[size_t(k)];
-                    px[size_t(i) * 4 + 3] = 255;
+                    // Pressure and J live in the liquid: the air's cells of the plane are left open.
+                    const bool air = d.slice_phi.data.size() == d.slice.data.size() && d.slice_phi[i] > 0;
+                    const bool liquid_field = slice_field == SliceField::Pressure || slice_field == SliceField::Jump;
+                    px[size_t(i) * 4 + 3] = liquid_field && air ? 0 : 255;
                 }
                 if (!slice_tex) glGenTextures(1, &slice_tex);
                 glBindTexture(GL_TEXTURE_2D, slice_tex);
@@ -301,6 +316,20 @@ struct Viewport3D::Gl {
                     q.push_back(float(b));
                 }
                 slice.upload(q, "t");
+                slice_axis = axis;
+                slice_at = at;
+                // The plane's outline, so that it shows where the field is zero too.
+                std::vector<float> e;
+                for (const auto& [a, b] : {std::pair{0, 0}, std::pair{1, 0}, std::pair{1, 0}, std::pair{1, 1}, std::pair{1, 1},
+                                           std::pair{0, 1}, std::pair{0, 1}, std::pair{0, 0}}) {
+                    Vec<3> p;
+                    p[axis] = at;
+                    p[uv[0]] = a * d.domain[uv[0]];
+                    p[uv[1]] = b * d.domain[uv[1]];
+                    for (int i = 0; i < 3; ++i) e.push_back(float(p[i]));
+                    for (float c : {0.2f, 0.2f, 0.2f}) e.push_back(c);
+                }
+                slice_edge.upload(e, "c");
             }
             std::vector<float> pts;
             for (size_t i = 0; i < d.particles.size(); ++i) {
@@ -323,7 +352,7 @@ struct Viewport3D::Gl {
         }
     }
 
-    void render(const View3DState& v) {
+    void render(const View3DState& v, Real cell) {
         glBindFramebuffer(GL_FRAMEBUFFER, fbo);
         glViewport(0, 0, width, height);
         glClearColor(0.97f, 0.97f, 0.975f, 1);
@@ -343,10 +372,23 @@ struct Viewport3D::Gl {
         glEnable(GL_PROGRAM_POINT_SIZE);
         particles.draw(GL_POINTS);
 
+        if (slice_field != SliceField::None) slice_edge.draw(GL_LINES);
+
+        // With a slice, the liquid and the target are cut away on the plane's side towards the
+        // eye, so the field shows where it lies inside the liquid.
+        glm::vec4 clip(0, 0, 0, -1);  // nothing clipped
+        if (slice_field != SliceField::None) {
+            const float side = eye[slice_axis] > slice_at ? 1.0f : -1.0f;
+            clip = glm::vec4(0);
+            clip[slice_axis] = side;
+            clip.w = -side * slice_at;
+        }
         glUseProgram(shaded);
         glUniformMatrix4fv(glGetUniformLocation(shaded, "mvp"), 1, GL_FALSE, glm::value_ptr(mvp));
         glUniform3fv(glGetUniformLocation(shaded, "eye"), 1, glm::value_ptr(eye));
+        glUniform4fv(glGetUniformLocation(shaded, "clip"), 1, glm::value_ptr(clip));
         glUniform1f(glGetUniformLocation(shaded, "alpha"), 1.0f);
+        glUniform1f(glGetUniformLocation(shaded, "push"), 0.0f);
         liquid.draw(GL_TRIANGLES);
 
         if (slice_field != SliceField::None) {
@@ -364,6 +406,7 @@ struct Viewport3D::Gl {
             glDepthMask(GL_FALSE);
             glUseProgram(shaded);
             glUniform1f(glGetUniformLocation(shaded, "alpha"), 0.4f);
+            glUniform1f(glGetUniformLocation(shaded, "push"), float(1.5 * cell));
             target.draw(GL_TRIANGLES);
             glDepthMask(GL_TRUE);
             glDisable(GL_BLEND);
@@ -395,7 +438,7 @@ void Viewport3D::draw(GuiState& s, const Snapshot& snap) {
     const int w = std::max(16, int(avail.x)), h = std::max(16, int(avail.y));
     gl_->resize(w, h);
     gl_->upload(snap, v);
-    gl_->render(v);
+    gl_->render(v, snap.view3.h);
 
     ImGui::InvisibleButton("view3d", avail, ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
                                                 ImGuiButtonFlags_MouseButtonMiddle);
