@@ -199,12 +199,16 @@ TEST_CASE("gui view: the picture has the frame's size and colours, and the colou
     const cv::Vec4b liquid = img.at<cv::Vec4b>(100, 50), air = img.at<cv::Vec4b>(100, 450);
     CHECK(int(liquid[2]) > int(liquid[0]) + 80);  // RGBA: blue dominates in the liquid
     CHECK(int(air[0]) > 230);                    // the air is light
-    // A painted target canvas tints the picture orange where painted.
+    // A painted target canvas: a strong orange outline along its edge and a light tint inside, so
+    // that the liquid under it stays blue.
     cv::Mat canvas(32, 64, CV_32FC1, cv::Scalar(0));
-    canvas(cv::Rect(40, 0, 24, 32)) = 1.0f;
+    canvas(cv::Rect(0, 0, 24, 32)) = 1.0f;
     const cv::Mat tinted = compose_view(s, ViewOptions{}, canvas, cv::Mat());
-    const cv::Vec4b t = tinted.at<cv::Vec4b>(100, 450);
-    CHECK(int(t[0]) > int(t[2]) + 60);  // red over blue
+    const cv::Vec4b under = tinted.at<cv::Vec4b>(100, 50), edge = tinted.at<cv::Vec4b>(100, 24 * ppc);
+    CHECK(int(edge[0]) > int(edge[2]) + 60);       // the outline: red over blue
+    CHECK(int(under[2]) > int(under[0]) + 40);     // the liquid under the paint keeps its blue
+    CHECK(int(under[0]) > int(liquid[0]));         // with a tint of orange
+    CHECK(tinted.at<cv::Vec4b>(100, 450) == air);  // unpainted air untouched
 
     CHECK(diverging_colour(1, 1) == std::array<unsigned char, 3>{202, 0, 32});
     CHECK(diverging_colour(-5, 1) == std::array<unsigned char, 3>{5, 113, 176});
