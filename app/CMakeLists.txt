@@ -15,6 +15,7 @@ add_library(aquaform_app STATIC
   scene_meshes.cpp
   mesh_check_command.cpp
   bench_mesh.cpp
+  morph_command.cpp
 )
 target_include_directories(aquaform_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(aquaform_app PUBLIC AQ_VERSION="${PROJECT_VERSION}" AQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -4,6 +4,7 @@
 #include "demo_pictures.h"
 #include "demo_scene.h"
 #include "mesh_check_command.h"
+#include "morph_command.h"
 #include <filesystem>
 #include <iostream>
 #include "sdf_command.h"
@@ -137,6 +138,30 @@ int main(int argc, char** argv) {
     mesh_check->add_option("MESH", mesh_check_path, "Mesh file (.obj, .gltf, .glb; an OBJ of 'l' lines is 2D)")->required();
     mesh_check->add_flag("--json", mesh_check_json, "Print the counts as JSON (INTERFACE.md)");
 
+    CLI::App* morph = app.add_subcommand("morph", "The volume-preserving morph between keyframe meshes (OBJ: 3D triangles "
+                                                   "or 2D 'l' polylines with the same connectivity): frames and volume.csv");
+    MorphOptionsCli morph_opts;
+    morph->add_option("KEYS", morph_opts.keys, "Keyframes, in order (at least two)")->required();
+    morph->add_option("--inbetweens", morph_opts.inbetweens, "Frames between two keyframes")->check(CLI::Range(1, 10000));
+    morph->add_option("--out", morph_opts.out, "Output folder (default: out/morph): 0000.obj (= KEY0), 0001.obj, ..., volume.csv");
+    morph->add_option("--method", morph_opts.method, "volume (keeps the volume, the default) or linear (interpolation)")
+        ->check(CLI::IsMember({"volume", "linear"}));
+    morph->add_option("--constraints", morph_opts.constraints,
+                      "JSON file: {\"pins\": [vertex, ...], \"velocities\": [{\"frame\": n, \"vertex\": i, \"v\": [...]}]}");
+
+    CLI::App* keyframes = app.add_subcommand("keyframes", "Deformed copies of one mesh to morph between: OUT/key0.obj (the "
+                                                           "mesh) and OUT/key1.obj (stretched, twisted, bent)");
+    std::string key_mesh, key_out;
+    Deformation key_def;
+    double squash = 0;
+    keyframes->add_option("MESH", key_mesh, "The mesh (.obj; 3D triangles or 2D polylines)")->required();
+    keyframes->add_option("--out", key_out, "Output folder (default: out/keyframes)");
+    keyframes->add_option("--twist", key_def.twist_deg, "Degrees about the vertical (y) axis, growing from the bottom to the top (2D: a rotation)");
+    keyframes->add_option("--stretch", key_def.stretch, "Along y by S and across by 1/sqrt(S) (2D: 1/S): the volume is kept")
+        ->check(CLI::PositiveNumber);
+    keyframes->add_option("--squash", squash, "--stretch 1/S")->check(CLI::PositiveNumber);
+    keyframes->add_option("--bend", key_def.bend_deg, "Degrees about z through the bottom's centre, growing with the height");
+
     CLI::App* strip = app.add_subcommand("strip", "Pictures of a finished run folder: strip.png (frames side by side; 3D "
                                                    "frames drawn from a fixed camera) and iou.png when it had a target");
     std::string strip_dir;
@@ -211,6 +236,11 @@ int main(int argc, char** argv) {
             return run_sdf(sdf_opts);
         }
         if (*mesh_check) return run_mesh_check(mesh_check_path, mesh_check_json, std::cout);
+        if (*morph) return run_morph(morph_opts, std::cout);
+        if (*keyframes) {
+            if (squash > 0) key_def.stretch = 1 / squash;
+            return run_keyframes(key_mesh, key_out, key_def, std::cout);
+        }
         if (*strip) {
             try {
                 const bool iou = write_demo_pictures(strip_dir, "IoU with the target: " +

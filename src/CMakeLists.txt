@@ -23,6 +23,7 @@ add_library(aquaform_core STATIC
   simplex_mesh.cpp
   mesh_query.cpp
   mesh_sdf.cpp
+  morph.cpp
   multigrid_levels.cpp
   multigrid_smooth.cpp
   smooth_kernels.cpp

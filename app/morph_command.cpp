@@ -1,0 +1,229 @@
+// `aquaform morph` and `aquaform keyframes` (see morph_command.h).
+#include "morph_command.h"
+
+#include "atomic_file.h"
+#include "mesh_io.h"
+#include "morph.h"
+#include "obj_io.h"
+#include "output.h"
+#include "scene.h"
+
+#include <nlohmann/json.hpp>
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <ostream>
+#include <sstream>
+
+namespace aq::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double k_pi = 3.14159265358979323846;
+
+// An OBJ of 'l' lines only is 2D; one with faces 3D.
+bool is_2d_obj(const std::string& path) {
+    std::ifstream in(path);
+    std::string line;
+    bool lines = false;
+    while (std::getline(in, line)) {
+        if (line.rfind("f ", 0) == 0) return false;
+        if (line.rfind("l ", 0) == 0) lines = true;
+    }
+    return lines;
+}
+
+template <int D> SimplexMesh<D> read_key(const std::string& path) {
+    try {
+        if constexpr (D == 2) return sim3d::load_polylines(path);
+        else return sim3d::load_mesh(path);
+    } catch (const sim3d::MeshFileError& e) {
+        throw InputError(e.what());
+    }
+}
+
+// 2D polylines as OBJ 'v x y 0' and 'l' lines, one line per segment chain.
+void write_polylines(const std::string& path, const SimplexMesh<2>& m) {
+    write_atomically(path, [&](const std::string& tmp) {
+        std::ofstream f(tmp);
+        char buf[96];
+        for (const auto& v : m.vertices) {
+            std::snprintf(buf, sizeof buf, "v %.9g %.9g 0\n", v.x(), v.y());
+            f << buf;
+        }
+        for (const auto& s : m.faces) f << "l " << s[0] + 1 << " " << s[1] + 1 << "\n";
+        return bool(f);
+    });
+}
+
+template <int D> void write_frame(const std::string& path, const SimplexMesh<D>& m) {
+    if constexpr (D == 2) write_polylines(path, m);
+    else sim3d::write_obj(path, m);
+}
+
+template <int D> MorphOptions<D> read_constraints(const std::string& file, int inbetweens) {
+    MorphOptions<D> o;
+    o.inbetweens = inbetweens;
+    if (file.empty()) return o;
+    std::ifstream in(file);
+    if (!in) throw InputError("--constraints '" + file + "': no such file");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const nlohmann::json j = nlohmann::json::parse(ss.str(), nullptr, false);
+    if (j.is_discarded() || !j.is_object())
+        throw InputError("--constraints '" + file + "': not JSON; expected {\"pins\": [vertex, ...], \"velocities\": [{\"frame\": n, \"vertex\": i, \"v\": [...]}]}");
+    for (const auto& [key, value] : j.items())
+        if (key != "pins" && key != "velocities")
+            throw InputError("--constraints '" + file + "': unknown key '" + key + "'; expected pins and velocities");
+    try {
+        if (j.contains("pins"))
+            for (const auto& p : j.at("pins")) o.pins.push_back(p.get<int>());
+        if (j.contains("velocities"))
+            for (const auto& v : j.at("velocities")) {
+                MorphVelocity<D> c;
+                c.frame = v.at("frame").get<int>();
+                c.vertex = v.at("vertex").get<int>();
+                const auto& vec = v.at("v");
+                if (!vec.is_array() || vec.size() != size_t(D)) throw std::runtime_error("v needs " + std::to_string(D) + " numbers");
+                for (int a = 0; a < D; ++a) c.v[a] = vec[size_t(a)].get<double>();
+                o.velocities.push_back(c);
+            }
+    } catch (const std::exception& e) {
+        throw InputError("--constraints '" + file + "': " + e.what() + "; expected pins: [vertex, ...], velocities: [{\"frame\": n, \"vertex\": i, \"v\": [...]}]");
+    }
+    return o;
+}
+
+template <int D> int morph_dim(const MorphOptionsCli& c, std::ostream& out) {
+    std::vector<SimplexMesh<D>> keys;
+    for (const std::string& k : c.keys) keys.push_back(read_key<D>(k));
+    try {
+        check_keyframes(keys, c.keys);
+    } catch (const MorphError& e) {
+        throw InputError(e.what());
+    }
+    const MorphOptions<D> o = read_constraints<D>(c.constraints, c.inbetweens);
+    const std::vector<SimplexMesh<D>> linear = morph_linear(keys, c.inbetweens);
+    std::vector<SimplexMesh<D>> frames = linear;
+    MorphResult<D> r;
+    if (c.method == "volume") {
+        try {
+            r = morph_volume(keys, o);
+        } catch (const MorphError& e) {
+            throw InputError(e.what());
+        }
+        frames = r.frames;
+    }
+    const std::string dir = c.out.empty() ? "out/morph" : c.out;
+    make_dirs(dir);
+    std::string csv = "frame,volume,goal,error_pct,linear_volume,linear_error_pct\n";
+    double worst = 0, worst_linear = 0;
+    for (size_t f = 0; f < frames.size(); ++f) {
+        char name[16];
+        std::snprintf(name, sizeof name, "/%04zu.obj", f);
+        write_frame<D>(dir + name, frames[f]);
+        const int gap = std::min(int(f) / (c.inbetweens + 1), int(keys.size()) - 2);
+        const double s = double(int(f) - gap * (c.inbetweens + 1)) / (c.inbetweens + 1);
+        const double goal = (1 - s) * keys[size_t(gap)].signed_volume() + s * keys[size_t(gap + 1)].signed_volume();
+        const double v = frames[f].signed_volume(), vl = linear[f].signed_volume();
+        const double e = 100 * (v - goal) / goal, el = 100 * (vl - goal) / goal;
+        worst = std::max(worst, std::abs(e));
+        worst_linear = std::max(worst_linear, std::abs(el));
+        char row[200];
+        std::snprintf(row, sizeof row, "%zu,%.12g,%.12g,%.6g,%.12g,%.6g\n", f, v, goal, e, vl, el);
+        csv += row;
+    }
+    write_text_atomic(dir + "/volume.csv", csv);
+    char line[320];
+    if (c.method == "volume")
+        std::snprintf(line, sizeof line,
+                      "aquaform morph: %zu frames (%zu keyframes, %d in-betweens a gap) in %s; worst volume error %.3g %% "
+                      "(linear interpolation: %.3g %%), %d rounds, %.0f ms a round\n",
+                      frames.size(), keys.size(), c.inbetweens, dir.c_str(), worst, worst_linear, r.rounds,
+                      r.ms_rounds.empty() ? 0.0 : r.ms_rounds.back());
+    else
+        std::snprintf(line, sizeof line, "aquaform morph: %zu frames by linear interpolation in %s; worst volume error %.3g %%\n",
+                      frames.size(), dir.c_str(), worst_linear);
+    out << line;
+    return 0;
+}
+
+}  // namespace
+
+template <int D> SimplexMesh<D> deformed(const SimplexMesh<D>& mesh, const Deformation& d) {
+    SimplexMesh<D> m = mesh;
+    Vec<D> lo = m.vertices.front(), hi = lo;
+    for (const auto& x : m.vertices) {
+        lo = lo.cwiseMin(x);
+        hi = hi.cwiseMax(x);
+    }
+    const Vec<D> c = 0.5 * (lo + hi);
+    const Real across = D == 3 ? 1 / std::sqrt(d.stretch) : 1 / d.stretch;
+    for (auto& x : m.vertices) {
+        Vec<D> q = x - c;
+        for (int a = 0; a < D; ++a) q[a] *= a == 1 ? d.stretch : across;
+        x = c + q;
+    }
+    const Real bottom = c.y() - d.stretch * 0.5 * (hi.y() - lo.y()), height = d.stretch * (hi.y() - lo.y());
+    for (auto& x : m.vertices) {
+        const Real h = height > 0 ? (x.y() - bottom) / height : 0;
+        if constexpr (D == 3) {
+            const Real t = d.twist_deg * k_pi / 180 * h;
+            const Real dx = x.x() - c.x(), dz = x.z() - c.z();
+            x.x() = c.x() + std::cos(t) * dx + std::sin(t) * dz;
+            x.z() = c.z() - std::sin(t) * dx + std::cos(t) * dz;
+        } else {
+            const Real t = d.twist_deg * k_pi / 180;
+            const Vec<2> q = x - c;
+            x = c + Eigen::Rotation2D<Real>(t) * q;
+        }
+        if (d.bend_deg != 0) {
+            const Real t = d.bend_deg * k_pi / 180 * std::clamp(h, Real(0), Real(1));
+            const Real dx = x.x() - c.x(), dy = x.y() - bottom;
+            x.x() = c.x() + std::cos(t) * dx - std::sin(t) * dy;
+            x.y() = bottom + std::sin(t) * dx + std::cos(t) * dy;
+        }
+    }
+    return m;
+}
+
+int run_morph(const MorphOptionsCli& c, std::ostream& out) {
+    if (c.keys.size() < 2) throw InputError("morph: give at least two keyframes (KEY0 KEY1 ...)");
+    if (c.method != "volume" && c.method != "linear")
+        throw InputError("--method '" + c.method + "': expected volume or linear");
+    if (c.inbetweens < 1) throw InputError("--inbetweens " + std::to_string(c.inbetweens) + ": expected at least 1");
+    for (const std::string& k : c.keys) {
+        std::error_code ec;
+        if (!fs::is_regular_file(k, ec)) throw InputError(k + ": no such file");
+    }
+    return is_2d_obj(c.keys.front()) ? morph_dim<2>(c, out) : morph_dim<3>(c, out);
+}
+
+int run_keyframes(const std::string& mesh, const std::string& out_dir, const Deformation& d, std::ostream& out) {
+    if (!(d.stretch > 0)) throw InputError("--stretch/--squash: expected a factor > 0");
+    std::error_code ec;
+    if (!fs::is_regular_file(mesh, ec)) throw InputError(mesh + ": no such file");
+    const std::string dir = out_dir.empty() ? "out/keyframes" : out_dir;
+    make_dirs(dir);
+    if (is_2d_obj(mesh)) {
+        const SimplexMesh<2> m = read_key<2>(mesh);
+        write_polylines(dir + "/key0.obj", m);
+        write_polylines(dir + "/key1.obj", deformed(m, d));
+    } else {
+        const SimplexMesh<3> m = read_key<3>(mesh);
+        sim3d::write_obj(dir + "/key0.obj", m);
+        sim3d::write_obj(dir + "/key1.obj", deformed(m, d));
+    }
+    out << "aquaform keyframes: " << dir << "/key0.obj (the mesh) and " << dir << "/key1.obj (deformed)\n";
+    return 0;
+}
+
+template SimplexMesh<2> deformed<2>(const SimplexMesh<2>&, const Deformation&);
+template SimplexMesh<3> deformed<3>(const SimplexMesh<3>&, const Deformation&);
+
+}  // namespace aq::app
