@@ -87,6 +87,7 @@ struct CaseSpec {
     bool eigen;          // run Eigen's IC-CG baseline
     const char* base_dir = nullptr;  // where the scene's relative files are (the source tree's scenes/)
     const char* mesh = nullptr;      // a mesh distance case (bench_mesh.h): the file under the source tree
+    bool morph = false;              // with `mesh`: the morph case instead
 };
 
 const std::vector<CaseSpec>& cases() {
@@ -100,6 +101,7 @@ const std::vector<CaseSpec>& cases() {
         {"fs3d_128", 3, 128, k_dam_break_3d, 0.1, 30, false, true},
         {"fs3d_256", 3, 256, nullptr, 0, 0, false, false},
         {"sdf_spot_128", 3, 128, nullptr, 0, 0, true, false, nullptr, AQ_SOURCE_DIR "/meshes/spot.obj"},
+        {"morph_1m", 3, 0, nullptr, 0, 0, false, false, nullptr, AQ_SOURCE_DIR "/meshes/spot.obj", true},
         {"spot3d_96", 3, 96, k_demo_scene_3d, 0.1, 30, false, true, AQ_SOURCE_DIR "/scenes"},
     };
     return list;
@@ -433,7 +435,8 @@ int run_bench(const BenchOptions& options) {
         nlohmann::json c{{"name", spec.name}, {"dim", spec.dim}, {"res", spec.res}};
         const auto t0 = Clock::now();
         bool case_ok;
-        if (spec.mesh) case_ok = run_mesh_sdf_case(spec.mesh, spec.res, c);
+        if (spec.mesh && spec.morph) case_ok = run_morph_case(spec.mesh, c);
+        else if (spec.mesh) case_ok = run_mesh_sdf_case(spec.mesh, spec.res, c);
         else if (!spec.scene) case_ok = run_solve_case_3d(spec, c);
         else if (spec.dim == 2) case_ok = run_step_case<2>(spec, c);
         else case_ok = run_step_case<3>(spec, c);
@@ -468,6 +471,12 @@ int run_bench(const BenchOptions& options) {
                         c["name"].get<std::string>().c_str(), c["ms_sdf"].get<double>(), c["cells"].get<long long>(),
                         c["closest_us"].get<double>(), c["baselines"]["closest_every_face_us"].get<double>(),
                         c["winding_us"].get<double>(), c["baselines"]["winding_exact_sum_us"].get<double>());
+    for (const auto& c : report["cases"])
+        if (c.contains("ms_per_round"))
+            std::printf("%s: %lld unknowns, %d rounds, %.0f ms a round; volume error %.2g %% (linear interpolation %.3g %%)\n",
+                        c["name"].get<std::string>().c_str(), c["unknowns"].get<long long>(), c["rounds"].get<int>(),
+                        c["ms_per_round"].get<double>(), c["worst_error_pct"].get<double>(),
+                        c["baselines"]["linear_interpolation"]["worst_error_pct"].get<double>());
     for (const auto& c : report["cases"])
         if (c.contains("control_pct") && c["name"].get<std::string>().rfind("spot", 0) == 0)
             std::printf("%s: the control (J from the mesh's distance) is %.1f %% of the step\n", c["name"].get<std::string>().c_str(),

@@ -4,12 +4,15 @@
 #include "mesh_io.h"
 #include "mesh_query.h"
 #include "mesh_sdf.h"
+#include "morph.h"
+#include "morph_command.h"
 
 #include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <random>
 
 namespace aq::app {
@@ -19,7 +22,66 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
+// Each triangle into four through its edges' midpoints (shared, so the mesh stays closed).
+SimplexMesh<3> subdivided(const SimplexMesh<3>& m) {
+    SimplexMesh<3> out;
+    out.vertices = m.vertices;
+    std::map<std::pair<int, int>, int> mid;
+    auto midpoint = [&](int a, int b) {
+        const auto key = std::minmax(a, b);
+        const auto it = mid.find(key);
+        if (it != mid.end()) return it->second;
+        out.vertices.push_back(0.5 * (m.vertices[size_t(a)] + m.vertices[size_t(b)]));
+        return mid[key] = int(out.vertices.size()) - 1;
+    };
+    for (const auto& f : m.faces) {
+        const int ab = midpoint(f[0], f[1]), bc = midpoint(f[1], f[2]), ca = midpoint(f[2], f[0]);
+        out.faces.push_back({f[0], ab, ca});
+        out.faces.push_back({f[1], bc, ab});
+        out.faces.push_back({f[2], ca, bc});
+        out.faces.push_back({ab, bc, ca});
+    }
+    return out;
+}
+
 }  // namespace
+
+bool run_morph_case(const std::string& mesh_file, nlohmann::json& out) {
+    const SimplexMesh<3> base = subdivided(sim3d::load_mesh(mesh_file));
+    Deformation d;
+    d.twist_deg = 120;
+    d.stretch = 1.5;
+    const std::vector<SimplexMesh<3>> keys = {base, deformed(base, d)};
+    MorphOptions<3> o;
+    o.inbetweens = 30;
+    const auto t0 = Clock::now();
+    const MorphResult<3> r = morph_volume(keys, o);
+    const double ms_all = ms_since(t0);
+    const auto t1 = Clock::now();
+    const std::vector<SimplexMesh<3>> lin = morph_linear(keys, 30);
+    const double ms_linear = ms_since(t1);
+    double linear_error = 0;
+    for (size_t f = 0; f < lin.size(); ++f)
+        linear_error = std::max(linear_error, std::abs(lin[f].signed_volume() / r.goal_volume[f] - 1));
+    double ms_round = 0;
+    for (double m : r.ms_rounds) ms_round += m;
+    ms_round /= std::max<size_t>(1, r.ms_rounds.size());
+    out["model"] = "morph";
+    out["ms_per_step"] = nullptr;  // not a step case
+    out["vertices"] = base.n_vertices();
+    out["unknowns"] = base.n_vertices() * 3 * 30;
+    out["rounds"] = r.rounds;
+    out["ms_per_round"] = ms_round;
+    out["ms_rounds"] = r.ms_rounds;
+    out["ms_total"] = ms_all;
+    out["worst_error_pct"] = 100 * r.worst_error;
+    out["baselines"] = {{"linear_interpolation", {{"ms", ms_linear}, {"worst_error_pct", 100 * linear_error}}}};
+    std::fprintf(stderr, "  %lld vertices x 3 x 30 frames = %lld unknowns: %d rounds, %.0f ms a round (%.0f ms in all, set-up "
+                         "included); volume error %.2g %% (linear interpolation: %.3g %%)\n",
+                 (long long)base.n_vertices(), (long long)base.n_vertices() * 90, r.rounds, ms_round, ms_all,
+                 100 * r.worst_error, 100 * linear_error);
+    return r.worst_error < 1e-3;
+}
 
 bool run_mesh_sdf_case(const std::string& mesh_file, int res, nlohmann::json& out) {
     const auto t0 = Clock::now();

@@ -14,4 +14,10 @@ namespace aq::app {
 // baselines. Returns false when the fast answers disagree with the brute force.
 bool run_mesh_sdf_case(const std::string& mesh_file, int res, nlohmann::json& out);
 
+// morph_1m: the mesh subdivided once (each triangle into four: about 11k vertices for Spot),
+// twisted 120 degrees and stretched 1.5x, T = 30: about 10^6 unknowns. Fills ms_per_round (the
+// mean over the rounds), rounds, unknowns and the worst volume error of both methods. False when
+// the volume is not kept within 0.1 %.
+bool run_morph_case(const std::string& mesh_file, nlohmann::json& out);
+
 }  // namespace aq::app

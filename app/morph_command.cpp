@@ -5,12 +5,16 @@
 #include "mesh_io.h"
 #include "morph.h"
 #include "obj_io.h"
+#include "mesh_picture.h"
 #include "output.h"
+#include "picture_strip.h"
+#include "plot.h"
 #include "scene.h"
 
 #include <nlohmann/json.hpp>
 
 #include <Eigen/Geometry>
+#include <opencv2/imgproc.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -99,6 +103,69 @@ template <int D> MorphOptions<D> read_constraints(const std::string& file, int i
     return o;
 }
 
+// Five frames side by side (the first, a quarter, half, three quarters, the last), each under
+// its frame number and volume error: 3D drawn by sim3d/mesh_picture.h in the frames' common box,
+// 2D filled polygons.
+template <int D> cv::Mat morph_strip(const std::vector<SimplexMesh<D>>& frames, const std::vector<double>& goal) {
+    Vec<D> lo = frames.front().vertices.front(), hi = lo;
+    for (const auto& f : frames)
+        for (const auto& x : f.vertices) {
+            lo = lo.cwiseMin(x);
+            hi = hi.cwiseMax(x);
+        }
+    const Vec<D> pad = 0.04 * Vec<D>::Constant((hi - lo).maxCoeff());
+    lo -= pad;
+    hi += pad;
+    std::vector<cv::Mat> parts;
+    const size_t n = frames.size();
+    for (size_t k : {size_t(0), n / 4, n / 2, (3 * n) / 4, n - 1}) {
+        cv::Mat img;
+        if constexpr (D == 3) {
+            SimplexMesh<3> m = frames[k];
+            for (auto& x : m.vertices) x -= lo;
+            sim3d::MeshView view;
+            view.width = 300;
+            view.height = 300;
+            view.domain = hi - lo;
+            img = sim3d::render_meshes(m, nullptr, view);
+        } else {
+            const int px = 260;
+            const double scale = px / (hi - lo).maxCoeff();
+            img = cv::Mat(px, px, CV_8UC3, cv::Scalar(250, 250, 250));
+            std::vector<cv::Point> poly;
+            for (const auto& x : frames[k].vertices)
+                poly.emplace_back(int((x.x() - lo.x()) * scale), px - 1 - int((x.y() - lo.y()) * scale));
+            const std::vector<std::vector<cv::Point>> polys{poly};
+            cv::fillPoly(img, polys, cv::Scalar(204, 122, 52), cv::LINE_AA);
+            cv::polylines(img, polys, true, cv::Scalar(90, 40, 10), 1, cv::LINE_AA);
+        }
+        char label[64];
+        std::snprintf(label, sizeof label, "frame %zu  %+.3f %%", k, 100 * (frames[k].signed_volume() / goal[k] - 1));
+        parts.push_back(sim2d::labelled(img, label));
+    }
+    return sim2d::side_by_side(parts, 8);
+}
+
+void write_volume_plot(const std::string& path, const std::vector<double>& error_pct, const std::vector<double>& linear_pct) {
+    sim2d::PlotSeries v, l;
+    v.label = "volume-preserving morph";
+    l.label = "linear interpolation";
+    for (size_t f = 0; f < error_pct.size(); ++f) {
+        v.x.push_back(double(f));
+        v.y.push_back(error_pct[f]);
+        l.x.push_back(double(f));
+        l.y.push_back(linear_pct[f]);
+    }
+    v.color = sim2d::plot_color(0);
+    l.color = sim2d::plot_color(1);
+    sim2d::PlotSpec spec;
+    spec.title = "volume of each frame against its goal";
+    spec.x_label = "frame";
+    spec.y_label = "volume error [%]";
+    spec.legend = sim2d::LegendCorner::lower_left;
+    sim2d::write_line_plot(path, spec, {v, l});
+}
+
 template <int D> int morph_dim(const MorphOptionsCli& c, std::ostream& out) {
     std::vector<SimplexMesh<D>> keys;
     for (const std::string& k : c.keys) keys.push_back(read_key<D>(k));
@@ -123,15 +190,19 @@ template <int D> int morph_dim(const MorphOptionsCli& c, std::ostream& out) {
     make_dirs(dir);
     std::string csv = "frame,volume,goal,error_pct,linear_volume,linear_error_pct\n";
     double worst = 0, worst_linear = 0;
+    std::vector<double> goals, errors, linear_errors;
     for (size_t f = 0; f < frames.size(); ++f) {
-        char name[16];
-        std::snprintf(name, sizeof name, "/%04zu.obj", f);
+        char name[32];
+        std::snprintf(name, sizeof name, "/%04u.obj", unsigned(f));
         write_frame<D>(dir + name, frames[f]);
         const int gap = std::min(int(f) / (c.inbetweens + 1), int(keys.size()) - 2);
         const double s = double(int(f) - gap * (c.inbetweens + 1)) / (c.inbetweens + 1);
         const double goal = (1 - s) * keys[size_t(gap)].signed_volume() + s * keys[size_t(gap + 1)].signed_volume();
         const double v = frames[f].signed_volume(), vl = linear[f].signed_volume();
         const double e = 100 * (v - goal) / goal, el = 100 * (vl - goal) / goal;
+        goals.push_back(goal);
+        errors.push_back(e);
+        linear_errors.push_back(el);
         worst = std::max(worst, std::abs(e));
         worst_linear = std::max(worst_linear, std::abs(el));
         char row[200];
@@ -139,6 +210,12 @@ template <int D> int morph_dim(const MorphOptionsCli& c, std::ostream& out) {
         csv += row;
     }
     write_text_atomic(dir + "/volume.csv", csv);
+    try {
+        sim2d::write_png_atomic(dir + "/strip.png", morph_strip<D>(frames, goals));
+        write_volume_plot(dir + "/volume.png", errors, linear_errors);
+    } catch (const std::exception& e) {
+        throw ResourceError(e.what());
+    }
     char line[320];
     if (c.method == "volume")
         std::snprintf(line, sizeof line,

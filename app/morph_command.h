@@ -18,8 +18,8 @@ struct MorphOptionsCli {
 };
 
 // Writes DIR/0000.obj (= KEY0), 0001.obj, ... and DIR/volume.csv (frame, the method's volume, the
-// goal, its error in %, and linear interpolation's volume and error beside it), prints a summary
-// line. InputError for keyframes that cannot be morphed (one line: both counts, or the fault).
+// goal, its error in %, and linear interpolation's volume and error beside it), DIR/strip.png
+// (five frames) and DIR/volume.png (both methods' errors per frame), prints a summary line. InputError for keyframes that cannot be morphed (one line: both counts, or the fault).
 int run_morph(const MorphOptionsCli& options, std::ostream& out);
 
 struct Deformation {
