@@ -154,7 +154,13 @@ int main(int argc, char** argv) {
     std::string key_mesh, key_out;
     Deformation key_def;
     double squash = 0;
-    keyframes->add_option("MESH", key_mesh, "The mesh (.obj; 3D triangles or 2D polylines)")->required();
+    keyframes->add_option("MESH", key_mesh, "The mesh (.obj; 3D triangles or 2D polylines)");
+    std::vector<std::string> key_images;
+    int key_vertices = 200;
+    keyframes->add_option("--from-images", key_images, "Two pictures (or painted sketches): their shapes' outlines as 2D "
+                                                        "keyframes with the same vertex count, matched vertex to vertex")
+        ->expected(2);
+    keyframes->add_option("--vertices", key_vertices, "Vertices of each outline with --from-images (default 200)");
     keyframes->add_option("--out", key_out, "Output folder (default: out/keyframes)");
     keyframes->add_option("--twist", key_def.twist_deg, "Degrees about the vertical (y) axis, growing from the bottom to the top (2D: a rotation)");
     keyframes->add_option("--stretch", key_def.stretch, "Along y by S and across by 1/sqrt(S) (2D: 1/S): the volume is kept")
@@ -238,6 +244,11 @@ int main(int argc, char** argv) {
         if (*mesh_check) return run_mesh_check(mesh_check_path, mesh_check_json, std::cout);
         if (*morph) return run_morph(morph_opts, std::cout);
         if (*keyframes) {
+            if (!key_images.empty()) {
+                if (!key_mesh.empty()) throw InputError("keyframes: give a MESH or --from-images A B, not both");
+                return run_keyframes_from_images(key_images[0], key_images[1], key_out, key_vertices, std::cout);
+            }
+            if (key_mesh.empty()) throw InputError("keyframes: give a MESH to deform, or --from-images A B");
             if (squash > 0) key_def.stretch = 1 / squash;
             return run_keyframes(key_mesh, key_out, key_def, std::cout);
         }

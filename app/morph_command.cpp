@@ -2,6 +2,8 @@
 #include "morph_command.h"
 
 #include "atomic_file.h"
+#include "contour_keyframes.h"
+#include "target_image.h"
 #include "mesh_io.h"
 #include "morph.h"
 #include "obj_io.h"
@@ -297,6 +299,41 @@ int run_keyframes(const std::string& mesh, const std::string& out_dir, const Def
         sim3d::write_obj(dir + "/key1.obj", deformed(m, d));
     }
     out << "aquaform keyframes: " << dir << "/key0.obj (the mesh) and " << dir << "/key1.obj (deformed)\n";
+    return 0;
+}
+
+int run_keyframes_from_images(const std::string& a, const std::string& b, const std::string& out_dir, int vertices,
+                              std::ostream& out) {
+    if (vertices < 8) throw InputError("--vertices " + std::to_string(vertices) + ": expected at least 8");
+    cv::Mat cover[2];
+    const std::string paths[2] = {a, b};
+    for (int k = 0; k < 2; ++k) {
+        sim2d::ImageSpec spec;
+        spec.path = paths[k];
+        try {
+            cover[k] = sim2d::image_coverage(spec);
+        } catch (const sim2d::TargetImageError& e) {
+            throw InputError(e.what());
+        }
+    }
+    const Vec<2> size(1.0, double(cover[0].rows) / cover[0].cols);
+    SimplexMesh<2> key[2];
+    for (int k = 0; k < 2; ++k) {
+        try {
+            key[k] = sim2d::picture_outline(cover[k], size, vertices);
+        } catch (const std::invalid_argument& e) {
+            throw InputError(paths[k] + ": " + e.what());
+        }
+    }
+    key[1] = sim2d::matched_to(key[0], key[1]);
+    const std::string dir = out_dir.empty() ? "out/keyframes" : out_dir;
+    make_dirs(dir);
+    write_polylines(dir + "/key0.obj", key[0]);
+    write_polylines(dir + "/key1.obj", key[1]);
+    char line[256];
+    std::snprintf(line, sizeof line, "aquaform keyframes: %s/key0.obj and key1.obj, %d vertices each, areas %.4g and %.4g m^2\n",
+                  dir.c_str(), vertices, key[0].signed_volume(), key[1].signed_volume());
+    out << line;
     return 0;
 }
 

@@ -35,4 +35,11 @@ template <int D> SimplexMesh<D> deformed(const SimplexMesh<D>& mesh, const Defor
 // `aquaform keyframes MESH --out DIR ...`: DIR/key0.obj (the mesh) and DIR/key1.obj (deformed).
 int run_keyframes(const std::string& mesh, const std::string& out_dir, const Deformation& d, std::ostream& out);
 
+// `aquaform keyframes --from-images A B --out DIR [--vertices N]`: the outlines of two pictures'
+// largest shapes (Otsu threshold, dark or light by the image, as for a target) as 2D polylines of
+// N vertices each, matched vertex to vertex (sim2d/contour_keyframes.h): DIR/key0.obj, key1.obj.
+// Both pictures are stretched over a domain 1 m wide with the first one's aspect.
+int run_keyframes_from_images(const std::string& a, const std::string& b, const std::string& out_dir, int vertices,
+                              std::ostream& out);
+
 }  // namespace aq::app

@@ -35,6 +35,7 @@ add_library(aquaform_gui STATIC
   panel_sketch.cpp
   panel_output.cpp
   viewport3d.cpp
+  panel_morph.cpp
 )
 target_include_directories(aquaform_gui SYSTEM PRIVATE ${IMGUI_INCLUDEDIR} ${IMGUI_INCLUDEDIR}/backends)
 target_compile_definitions(aquaform_gui PUBLIC AQ_HAVE_GUI=1)

@@ -456,8 +456,10 @@ int run_gui(const GuiOptions& o) {
             toolbar(s, worker, st, snap, fps);
             // A capture follows (a screenshot, a window frame): draw this very state.
             const bool exact = shooting || (s.exports.running && s.exports.window && worker.frame_awaiting_capture() > 0);
-            if (snap.serial > 0 && snap.dim == 3) view3d.draw(s, snap);
-            else draw_viewport(s, snap, view, exact);
+            std::vector<Vec<2>> outline;
+            const Snapshot shown = shown_snapshot(s, snap, outline);
+            if (shown.serial > 0 && shown.dim == 3) view3d.draw(s, shown);
+            else draw_viewport(s, shown, view, exact, outline);
             ImGui::End();
 
             ImGui::Render();

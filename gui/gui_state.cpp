@@ -3,9 +3,44 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <filesystem>
 
 namespace aq::gui {
+
+Snapshot shown_snapshot(const GuiState& s, const Snapshot& snap, std::vector<Vec<2>>& outline) {
+    outline.clear();
+    const MorphState& m = s.morph;
+    if (!m.show || !m.result || !m.result->error.empty() || snap.serial == 0) return snap;
+    const MorphResultView& r = *m.result;
+    if (r.dim == 2 && snap.dim == 2 && !r.frames2.empty()) {
+        const SimplexMesh<2>& f = r.frames2[size_t(std::clamp(m.frame, 0, int(r.frames2.size()) - 1))];
+        for (const auto& e : f.faces) {
+            outline.push_back(f.vertices[size_t(e[0])]);
+            outline.push_back(f.vertices[size_t(e[1])]);
+        }
+        return snap;
+    }
+    if (r.dim != 3 || snap.dim != 3 || r.frames3.empty()) return snap;
+    Snapshot out = snap;
+    Vec<3> lo = r.frames3.front().vertices.front(), hi = lo;
+    for (const auto& f : r.frames3)
+        for (const auto& x : f.vertices) {
+            lo = lo.cwiseMin(x);
+            hi = hi.cwiseMax(x);
+        }
+    const Vec<3> pad = Vec<3>::Constant(0.04 * (hi - lo).maxCoeff());
+    SimplexMesh<3> frame = r.frames3[size_t(std::clamp(m.frame, 0, int(r.frames3.size()) - 1))];
+    for (auto& x : frame.vertices) x -= lo - pad;
+    out.view3.surface = std::move(frame);
+    out.view3.surface_jump.assign(out.view3.surface.vertices.size(), 0.0f);
+    out.view3.target = nullptr;
+    out.view3.slice = CellField<2>();
+    out.view3.particles.clear();
+    out.view3.domain = hi - lo + 2 * pad;
+    out.serial = 0x80000000u + (m.generation % 2048) * 1024 + unsigned(m.frame % 1024);
+    return out;
+}
 
 LiveParams live_params(const app::SceneConfig& scene) {
     LiveParams p;

@@ -47,6 +47,32 @@ struct View3DState {
     std::string camera_text;           // --camera, applied after the first fit
 };
 
+// The Morph tab (gui/panel_morph.cpp): keyframes, the morph computed off the window's thread, and
+// the frame shown in the view.
+struct MorphResultView {
+    int dim = 2;
+    std::vector<SimplexMesh<2>> frames2;
+    std::vector<SimplexMesh<3>> frames3;
+    std::vector<float> error_pct, linear_error_pct;  // per frame, against the goal volume
+    int rounds = 0;
+    double ms_round = 0;
+    std::string error;                               // why it failed ("" : it did not)
+};
+struct MorphState {
+    std::vector<std::string> keys{"", ""};
+    int inbetweens = 30;
+    int method = 0;                    // 0 volume, 1 linear
+    int max_rounds = 6;                // re-linearization rounds at most
+    std::future<MorphResultView> job;
+    std::optional<MorphResultView> result;
+    bool show = false;                 // the morph frame replaces the liquid in the view
+    bool play = false;
+    int frame = 0;
+    double last_advance = 0;           // s, ImGui time of the last frame step while playing
+    unsigned generation = 0;           // increases with every result (the 3D view re-uploads)
+};
+
+
 // The Sketch tab's "Target mesh" picker of a 3D scene.
 struct MeshPick {
     std::string path = "meshes/spot.obj";
@@ -81,6 +107,7 @@ struct GuiState {
     View3DState view3;
     SketchState sketch;
     MeshPick mesh_pick;
+    MorphState morph;
     ExportState exports;
     PlotHistory plots;
     float speed = 0;                   // simulated s per wall s; 0: as fast as it goes
@@ -95,6 +122,10 @@ struct GuiState {
         message_is_error = error;
     }
 };
+
+// The snapshot the view draws: the simulation's, or with the Morph tab's frame in place of the
+// liquid when it is shown (3D: the frames in their own box; 2D: `outline` gets the polyline).
+Snapshot shown_snapshot(const GuiState& s, const Snapshot& snap, std::vector<Vec<2>>& outline);
 
 // The live part of a scene's parameters (what SimWorker::set_live takes).
 LiveParams live_params(const app::SceneConfig& scene);

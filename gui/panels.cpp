@@ -8,6 +8,7 @@ const std::vector<Panel>& panels() {
         {"Scene", scene_panel},
         {"GFM jump", control_panel},
         {"Sketch", sketch_panel},
+        {"Morph", morph_panel},
         {"Export", export_panel},
     };
     return list;

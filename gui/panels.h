@@ -27,6 +27,7 @@ const std::vector<Panel>& panels();
 void scene_panel(PanelContext& ctx);    // panel_scene.cpp
 void control_panel(PanelContext& ctx);  // panel_control.cpp: "GFM jump"
 void sketch_panel(PanelContext& ctx);   // panel_sketch.cpp
+void morph_panel(PanelContext& ctx);    // panel_morph.cpp
 void export_panel(PanelContext& ctx);   // panel_output.cpp
 void plots_panel(PanelContext& ctx);    // panel_output.cpp: always shown under the tabs
 

@@ -137,7 +137,7 @@ void paint(GuiState& s, const Snapshot& snap, const Vec<2>& x, bool pressed) {
 
 }  // namespace
 
-void draw_viewport(GuiState& s, const Snapshot& snap, ViewCache& cache, bool exact) {
+void draw_viewport(GuiState& s, const Snapshot& snap, ViewCache& cache, bool exact, const std::vector<Vec<2>>& outline) {
     if (snap.serial == 0) {
         ImGui::TextUnformatted(s.message_is_error ? "no simulation: the scene did not build (see the message above); "
                                                     "fix it in the Scene tab or Open another scene"
@@ -172,6 +172,8 @@ void draw_viewport(GuiState& s, const Snapshot& snap, ViewCache& cache, bool exa
         for (const ValueSegment& seg : cache.segments)
             dl->AddLine(screen(seg.a), screen(seg.b), colour_u32(jump_colour(seg.value, cache.jump_range)), thick);
     }
+    for (size_t k = 0; k + 1 < outline.size(); k += 2)
+        dl->AddLine(screen(outline[k]), screen(outline[k + 1]), IM_COL32(150, 40, 170, 255), 2.5f);
     if (v.velocity) {
         const int every = std::max(2, v.arrow_every);
         std::vector<double> speeds;

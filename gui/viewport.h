@@ -45,7 +45,8 @@ struct ViewCache {
 // Draws the view into the rest of the current ImGui window and handles its mouse input. exact:
 // the picture must show this very snapshot (a capture follows), not the last one the redraw
 // budget allowed.
-void draw_viewport(GuiState& s, const Snapshot& snap, ViewCache& cache, bool exact);
+// outline: segment end points (metres) drawn over the picture, the Morph tab's frame.
+void draw_viewport(GuiState& s, const Snapshot& snap, ViewCache& cache, bool exact, const std::vector<Vec<2>>& outline = {});
 
 // The initial coverage of a canvas painted over an existing shape: clamp(0.5 - phi / pixel) at the
 // canvas pixel centres, so painting adds to (or erases from) the scene's target.

@@ -5,6 +5,7 @@ add_library(aquaform_sim2d STATIC
   picture_strip.cpp
   plot.cpp
   sketch_canvas.cpp
+  contour_keyframes.cpp
   target_image.cpp
 )
 target_include_directories(aquaform_sim2d PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

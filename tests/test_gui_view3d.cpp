@@ -207,3 +207,46 @@ TEST_CASE("gui 3D worker: Export writes the OBJ frames `aquaform run` writes") {
         CHECK(a == read_text(tmp / ("run/frames/" + std::string(f))));
     }
 }
+
+TEST_CASE("gui morph: the Morph tab's frame replaces the liquid in the view (3D in its own box, 2D as an outline)") {
+    GuiState s;
+    Snapshot snap;
+    snap.serial = 7;
+    snap.dim = 3;
+    snap.view3.surface.vertices = {Vec<3>(0, 0, 0)};
+    std::vector<Vec<2>> outline;
+    CHECK(shown_snapshot(s, snap, outline).serial == 7);  // nothing shown: the simulation's
+    MorphResultView r;
+    r.dim = 3;
+    SimplexMesh<3> tet;
+    tet.vertices = {Vec<3>(-1, -1, -1), Vec<3>(1, -1, -1), Vec<3>(-1, 1, -1), Vec<3>(-1, -1, 1)};
+    tet.faces = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+    SimplexMesh<3> moved = tet;
+    for (auto& x : moved.vertices) x += Vec<3>(2, 0, 0);
+    r.frames3 = {tet, moved};
+    r.error_pct = r.linear_error_pct = {0, 0};
+    s.morph.result = r;
+    s.morph.show = true;
+    s.morph.frame = 1;
+    const Snapshot shown = shown_snapshot(s, snap, outline);
+    CHECK(shown.serial != snap.serial);
+    CHECK(shown.view3.surface.n_faces() == 4);
+    // The frames' common box, from x = -1 to 3, becomes the view's domain with a margin.
+    CHECK(shown.view3.domain.x() > 4);
+    Real lo = 1e9;
+    for (const auto& x : shown.view3.surface.vertices) lo = std::min(lo, x.x());
+    CHECK(lo > 2);  // frame 1 sits in the right half of the box
+    CHECK(outline.empty());
+    // 2D: the outline's segments, the snapshot untouched.
+    MorphResultView r2;
+    r2.dim = 2;
+    SimplexMesh<2> sq;
+    sq.vertices = {Vec<2>(0.2, 0.2), Vec<2>(0.8, 0.2), Vec<2>(0.8, 0.8), Vec<2>(0.2, 0.8)};
+    sq.faces = {{0, 1}, {1, 2}, {2, 3}, {3, 0}};
+    r2.frames2 = {sq, sq};
+    s.morph.result = r2;
+    snap.dim = 2;
+    const Snapshot shown2 = shown_snapshot(s, snap, outline);
+    CHECK(shown2.serial == snap.serial);
+    CHECK(outline.size() == 8u);
+}

@@ -6,7 +6,11 @@
 #include "morph.h"
 #include "morph_command.h"
 
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include <cmath>
+#include <sstream>
 
 using namespace aq;
 using namespace aq::test::cli;
@@ -182,4 +186,68 @@ TEST_CASE("morph: keyframes that cannot be morphed exit 2 with one line giving b
     CHECK(std::filesystem::is_regular_file(tmp / "good/0005.obj"));
     CHECK(contains(read_text(tmp / "good/volume.csv"), "frame,volume,goal,error_pct,linear_volume,linear_error_pct"));
     CHECK(n_lines(read_text(tmp / "good/volume.csv")) == 7);
+}
+
+TEST_CASE("morph: aquaform keyframes makes deformed copies with the same connectivity that morph back within 0.01 %") {
+    const test::TempDir tmp("keyframes");
+    const std::string flower = std::string(AQ_SOURCE_DIR) + "/meshes/flower_2d.obj";
+    REQUIRE(run_exe(tmp, "keyframes " + quote(flower) + " --out " + quote(tmp / "kf") + " --twist 90 --squash 1.5").code == 0);
+    const SimplexMesh<2> a = sim3d::load_polylines(tmp / "kf/key0.obj"), b = sim3d::load_polylines(tmp / "kf/key1.obj");
+    CHECK(a.faces == b.faces);
+    CHECK(b.signed_volume() == doctest::Approx(a.signed_volume()).epsilon(1e-6));  // stretch and rotation keep the area
+    const Result m = run_exe(tmp, "morph " + quote(tmp / "kf/key0.obj") + " " + quote(tmp / "kf/key1.obj") + " --inbetweens 20 --out " +
+                                      quote(tmp / "m"));
+    REQUIRE(m.code == 0);
+    CHECK(contains(m.out, "3 rounds"));
+    CHECK(std::filesystem::file_size(tmp / "m/strip.png") > 5000);
+    CHECK(std::filesystem::file_size(tmp / "m/volume.png") > 5000);
+    // Every frame's error from volume.csv (column 4), within the solver's tolerance.
+    std::istringstream csv(read_text(tmp / "m/volume.csv"));
+    std::string line;
+    std::getline(csv, line);
+    double worst = 0;
+    int rows = 0;
+    while (std::getline(csv, line)) {
+        std::istringstream row(line);
+        std::string cell;
+        for (int k = 0; k < 4; ++k) std::getline(row, cell, ',');
+        worst = std::max(worst, std::abs(std::stod(cell)));
+        ++rows;
+    }
+    CHECK(rows == 22);
+    CHECK(worst <= 0.01);  // %
+    const Result missing = run_exe(tmp, "keyframes " + quote(tmp / "none.obj") + " --out " + quote(tmp / "x"));
+    CHECK(missing.code == 2);
+    CHECK(contains(missing.err, "none.obj"));
+}
+
+TEST_CASE("morph: two pictures become matched 2D keyframes (a disk and a square) that morph with their areas") {
+    const test::TempDir tmp("kf_images");
+    cv::Mat disk(256, 256, CV_8UC1, cv::Scalar(0)), square(256, 256, CV_8UC1, cv::Scalar(0));
+    cv::circle(disk, cv::Point(128, 128), 60, cv::Scalar(255), cv::FILLED, cv::LINE_AA);
+    cv::rectangle(square, cv::Point(60, 80), cv::Point(199, 179), cv::Scalar(255), cv::FILLED);
+    cv::imwrite(tmp / "disk.png", disk);
+    cv::imwrite(tmp / "square.png", square);
+    const Result r = run_exe(tmp, "keyframes --from-images " + quote(tmp / "disk.png") + " " + quote(tmp / "square.png") +
+                                      " --vertices 160 --out " + quote(tmp / "kf"));
+    REQUIRE(r.code == 0);
+    const SimplexMesh<2> a = sim3d::load_polylines(tmp / "kf/key0.obj"), b = sim3d::load_polylines(tmp / "kf/key1.obj");
+    CHECK(a.n_vertices() == 160);
+    CHECK(b.n_vertices() == 160);
+    CHECK(a.faces == b.faces);
+    const Real px = 1.0 / 256;
+    MESSAGE("disk area " << a.signed_volume() << " (the drawn disk's " << M_PI * 60 * 60 * px * px << "), square "
+                         << b.signed_volume() << " (" << 140 * 100 * px * px << ")");
+    CHECK(a.signed_volume() == doctest::Approx(M_PI * 60 * 60 * px * px).epsilon(0.02));
+    CHECK(b.signed_volume() == doctest::Approx(140 * 100 * px * px).epsilon(0.03));
+    // Matched: vertex 0 of each lies on the same side of its centroid.
+    Vec<2> ca = Vec<2>::Zero(), cb = Vec<2>::Zero();
+    for (int i = 0; i < 160; ++i) ca += a.vertices[size_t(i)] / 160, cb += b.vertices[size_t(i)] / 160;
+    CHECK((a.vertices[0] - ca).normalized().dot((b.vertices[0] - cb).normalized()) > 0.8);
+    MorphOptions<2> o;
+    o.inbetweens = 20;
+    const MorphResult<2> m = morph_volume(std::vector<SimplexMesh<2>>{a, b}, o);
+    CHECK(m.worst_error <= 1e-4);
+    const Result empty = run_exe(tmp, "keyframes --from-images " + quote(tmp / "disk.png") + " " + quote(tmp / "nothing.png"));
+    CHECK(empty.code == 2);
 }
