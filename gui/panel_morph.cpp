@@ -147,8 +147,12 @@ void morph_panel(PanelContext& ctx) {
         m.result = m.job.get();
         ++m.generation;
         m.frame = 0;
-        if (!m.result->error.empty()) s.say("morph: " + m.result->error, true);
-        else m.show = true;
+        if (!m.result->error.empty()) {
+            s.say("morph: " + m.result->error, true);
+        } else {
+            m.show = true;
+            s.view3.fitted = false;  // the 3D view frames the morph's box
+        }
     }
     if (!m.result || !m.result->error.empty()) return;
     const MorphResultView& r = *m.result;
@@ -179,10 +183,10 @@ void morph_panel(PanelContext& ctx) {
     char label[64];
     std::snprintf(label, sizeof label, "morph, worst %.3g %%", double(*std::max_element(r.error_pct.begin(), r.error_pct.end(),
                                                                                         [](float a, float b) { return std::abs(a) < std::abs(b); })));
-    ImGui::PlotLines("##morph", r.error_pct.data(), n, 0, label, lo - pad, hi + pad, ImVec2(-1, 60));
+    ImGui::PlotLines("##morph", r.error_pct.data(), n, 0, label, lo - pad, hi + pad, ImVec2(-1, 34));
     std::snprintf(label, sizeof label, "linear, worst %.3g %%", double(*std::max_element(r.linear_error_pct.begin(), r.linear_error_pct.end(),
                                                                                          [](float a, float b) { return std::abs(a) < std::abs(b); })));
-    ImGui::PlotLines("##linear", r.linear_error_pct.data(), n, 0, label, lo - pad, hi + pad, ImVec2(-1, 60));
+    ImGui::PlotLines("##linear", r.linear_error_pct.data(), n, 0, label, lo - pad, hi + pad, ImVec2(-1, 34));
 }
 
 }  // namespace aq::gui
