@@ -102,15 +102,7 @@ public:
             else if (const CellField<2>* metric_target = s.target()) snap.target = *metric_target;
             snap.velocity.resize(g.n_cells());
             const FaceField<2>& u = s.velocity();
-            for_each_cell(g, [&](const IVec<2>& c, Index i) {
-                Vec<2> v;
-                for (int a = 0; a < 2; ++a) {
-                    IVec<2> up = c;
-                    up[a] += 1;
-                    v[a] = 0.5 * (u(a, c) + u(a, up));
-                }
-                snap.velocity[i] = v;
-            });
+            for_each_cell(g, [&](const IVec<2>& c, Index i) { snap.velocity[i] = cell_velocity(u, c); });
             snap.particles = s.particles().positions();
             snap.particle_signs.assign(s.particles().signs().begin(), s.particles().signs().end());
         } else {

@@ -29,15 +29,7 @@ CellField<3> slice_source(const LiquidSolver<3>& solver, SliceField field) {
     case SliceField::Speed: {
         CellField<3> speed(g, 0.0);
         const FaceField<3>& u = solver.velocity();
-        for_each_cell(g, [&](const IVec<3>& c, Index i) {
-            Vec<3> v;
-            for (int a = 0; a < 3; ++a) {
-                IVec<3> up = c;
-                up[a] += 1;
-                v[a] = 0.5 * (u(a, c) + u(a, up));
-            }
-            speed[i] = v.norm();
-        });
+        for_each_cell(g, [&](const IVec<3>& c, Index i) { speed[i] = cell_velocity(u, c).norm(); });
         return speed;
     }
     case SliceField::None: break;

@@ -164,6 +164,17 @@ inline void face_cells(const IVec<D>& res, int a, const IVec<D>& c, Index& lo, I
     has_hi = c[a] < res[a];
 }
 
+// The velocity at cell c's centre: the mean of its two faces' components along each axis.
+template <int D> inline Vec<D> cell_velocity(const FaceField<D>& u, const IVec<D>& c) {
+    Vec<D> v;
+    for (int a = 0; a < D; ++a) {
+        IVec<D> up = c;
+        up[a] += 1;
+        v[a] = 0.5 * (u(a, c) + u(a, up));
+    }
+    return v;
+}
+
 // Largest |u| over the faces; NaN if any face is not finite (std::max would silently drop it).
 template <int D> Real max_face_speed(const FaceField<D>& u);
 

@@ -3,6 +3,7 @@
 // are geometrically right, and a scene with painted sketches round-trips through a file.
 #include "gui_state.h"
 #include "overlap.h"
+#include "gui_test_helpers.h"
 #include "sim_worker.h"
 #include "view_image.h"
 
@@ -40,15 +41,7 @@ app::SceneConfig drop_scene(bool with_target = false) {
     return app::load_scene_text(text, "gui_drop");
 }
 
-// Polls the worker until pred(status) holds or 120 s pass (a generous bound: CI runs tests in parallel).
-template <class P> WorkerStatus wait_for(const SimWorker& w, P pred) {
-    const auto t0 = std::chrono::steady_clock::now();
-    for (;;) {
-        const WorkerStatus s = w.status();
-        if (pred(s) || std::chrono::steady_clock::now() - t0 > std::chrono::seconds(120)) return s;
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-}
+using test::wait_for;
 
 CellField<2> box_sdf_field(const GridShape<2>& g, Vec<2> lo, Vec<2> hi) {
     CellField<2> f(g);

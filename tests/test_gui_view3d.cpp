@@ -4,6 +4,7 @@
 #include "camera3d.h"
 #include "cli_helpers.h"
 #include "gui_state.h"
+#include "gui_test_helpers.h"
 #include "sim_worker.h"
 #include "view3d.h"
 
@@ -21,14 +22,7 @@ using namespace aq::test::cli;
 
 namespace {
 
-template <class P> WorkerStatus wait_for(const SimWorker& w, P pred) {
-    const auto t0 = std::chrono::steady_clock::now();
-    for (;;) {
-        const WorkerStatus s = w.status();
-        if (pred(s) || std::chrono::steady_clock::now() - t0 > std::chrono::seconds(120)) return s;
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-}
+using test::wait_for;
 
 // Where a world point lands in normalized device coordinates.
 glm::vec3 ndc(const Camera3D& c, const glm::vec3& p, float aspect = 1) {
