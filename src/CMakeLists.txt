@@ -24,6 +24,7 @@ add_library(aquaform_core STATIC
   mesh_query.cpp
   mesh_sdf.cpp
   morph.cpp
+  mesh_control.cpp
   multigrid_levels.cpp
   multigrid_smooth.cpp
   smooth_kernels.cpp

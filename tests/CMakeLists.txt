@@ -39,6 +39,7 @@ add_executable(aquaform_tests
   test_vdb_io.cpp
   test_gui_view3d.cpp
   test_morph.cpp
+  test_mesh_control.cpp
 )
 target_link_libraries(aquaform_tests PRIVATE aquaform_app aquaform_sim3d aquaform_gui_model doctest::doctest OpenVDB::openvdb aq_warnings)
 # AQ_SOURCE_DIR comes with aquaform_app.
