@@ -303,6 +303,9 @@ SimplexMesh<3> load_gltf(const std::string& path, bool binary) {
 }  // namespace
 
 SimplexMesh<3> load_mesh(const std::string& path) {
+    std::error_code ec;
+    if (!fs::exists(path, ec)) fail(path, "no such file");
+    if (fs::is_directory(path, ec)) fail(path, "is a folder, not a mesh file");
     const std::string ext = lower_extension(path);
     SimplexMesh<3> mesh;
     if (ext == ".gltf" || ext == ".glb") {

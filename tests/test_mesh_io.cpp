@@ -162,7 +162,9 @@ TEST_CASE("mesh_io: broken mesh files exit 2 with one line naming the file and t
         {"garbage.gltf", "not a readable glTF file"},
         {"mesh.ply", "unknown mesh format '.ply'"},
         {"missing.obj", "no such file"},
+        {"folder.obj", "is a folder"},
     };
+    std::filesystem::create_directory(tmp / "folder.obj");
     for (const auto& c : cases) {
         const std::string file = c.file;
         CAPTURE(file);
@@ -179,7 +181,8 @@ TEST_CASE("mesh_io: broken mesh files exit 2 with one line naming the file and t
         const Result run = run_exe(tmp, "run " + quote(tmp / "scene.json") + " --out " + quote(tmp / "out") + " --quiet");
         CHECK(run.code == 2);
         CHECK(n_lines(run.err) == 1);
-        CHECK(contains(run.err, std::string(c.file) == "missing.obj" ? "not found" : c.says));
+        const bool not_a_file = std::string(c.file) == "missing.obj" || std::string(c.file) == "folder.obj";
+        CHECK(contains(run.err, not_a_file ? "not found" : c.says));
         CHECK(contains(run.err, "target"));
     }
 }
