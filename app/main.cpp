@@ -149,8 +149,8 @@ int main(int argc, char** argv) {
     morph->add_option("--constraints", morph_opts.constraints,
                       "JSON file: {\"pins\": [vertex, ...], \"velocities\": [{\"frame\": n, \"vertex\": i, \"v\": [...]}]}");
 
-    CLI::App* keyframes = app.add_subcommand("keyframes", "Deformed copies of one mesh to morph between: OUT/key0.obj (the "
-                                                           "mesh) and OUT/key1.obj (stretched, twisted, bent)");
+    CLI::App* keyframes = app.add_subcommand("keyframes", "Keyframes to morph between: OUT/key0.obj (the mesh) and OUT/key1.obj "
+                                                           "(stretched, twisted, bent), or two pictures' outlines (--from-images)");
     std::string key_mesh, key_out;
     Deformation key_def;
     double squash = 0;
