@@ -127,6 +127,7 @@ void PoissonSystem<D>::assemble_free_surface(const CellField<D>& phi, const Cell
         });
     }
     theta_clamps_ = clamps;
+    close_flagged_faces();
     finish(u_star, dt);
 }
 
@@ -206,7 +207,17 @@ void PoissonSystem<D>::assemble_two_phase(const CellField<D>& phi, const CellFie
             couple_[a][size_t(f)] = -w / h;
         });
     }
+    close_flagged_faces();
     finish(u_star, dt);
+}
+
+template <int D> void PoissonSystem<D>::close_flagged_faces() {
+    if (!closed_) return;
+    for (int a = 0; a < D; ++a) {
+        const std::vector<char>& flag = (*closed_)[size_t(a)];
+        for (size_t f = 0; f < flag.size() && f < w_[a].size(); ++f)
+            if (flag[f]) w_[a][f] = couple_[a][f] = jump_[a][f] = 0;
+    }
 }
 
 template <int D> void PoissonSystem<D>::finish(const FaceField<D>& u_star, Real dt) {

@@ -31,6 +31,14 @@ public:
                             Real rho_liquid, Real rho_air, GfmVariant gfm, const CellField<D>* p_prev,
                             const std::array<WallType, D>& walls);
 
+    // Neumann control faces (SPEC §5 step 4): faces flagged here (one char a face per axis, the
+    // grids' face layout; nullptr: none) get w = 0 in the next assemblies, so they keep the
+    // velocity the caller put in u_star there (the control shape's, mesh_control.h) and their
+    // known flux enters the right-hand side. A region they seal off with no free surface in it
+    // becomes a pure-Neumann component (its own constant null space). The flags must outlive
+    // the assemblies.
+    void set_closed_faces(const std::array<std::vector<char>, D>* closed) { closed_ = closed; }
+
     // y = A x over all cells (zero where not an unknown).
     void apply(const std::vector<Real>& x, std::vector<Real>& y) const;
     // The same inside the rows' spans only, y (of the grid's size) left as it is outside them: for
@@ -68,6 +76,7 @@ public:
 
 private:
     void reset(const GridShape<D>& grid);
+    void close_flagged_faces();
     void clear_last_assembly();
     void apply_rows(const std::vector<Real>& x, std::vector<Real>& y, bool zero_rest) const;
     void finish(const FaceField<D>& u_star, Real dt);
@@ -87,6 +96,7 @@ private:
     std::vector<char> uf_tied_, uf_anchored_;
     std::vector<int> uf_slot_;
     std::vector<Index> all_cells_;  // the storage of a one-component list 0 .. n - 1, between assemblies
+    const std::array<std::vector<char>, D>* closed_ = nullptr;
     Real b_scale_ = 0;
     Index n_unknowns_ = 0;
     int theta_clamps_ = 0;

@@ -2,6 +2,8 @@
 // inside and its closed pockets, the staircase faces' fluxes against analytic motions, the
 // regions a thin neck seals off, and the flux correction to each region's volume change.
 #include "mesh_control.h"
+#include "pcg.h"
+#include "poisson.h"
 #include "test_helpers.h"
 
 #include <Eigen/Geometry>
@@ -167,4 +169,58 @@ TEST_CASE_TEMPLATE("mesh control: two balls are two sealed regions, each correct
     MESSAGE("D = " << D << ": two regions' corrected fluxes " << after[size_t(ka)] << " (Q " << Q0 << ") and " << after[size_t(kb)]);
     CHECK(std::abs(after[size_t(ka)] - Q0) <= 1e-9 * scale[size_t(ka)]);
     CHECK(std::abs(after[size_t(kb)]) <= 1e-9 * scale[size_t(kb)]);
+}
+
+TEST_CASE_TEMPLATE("mesh control: as Neumann faces in the projection, a translating ball's inside moves with it (multigrid and MIC(0))", V,
+                   std::integral_constant<int, 2>, std::integral_constant<int, 3>) {
+    constexpr int D = V::value;
+    const int n = D == 2 ? 48 : 24;
+    const GridShape<D> g = test::unit_grid<D>(n);
+    const Vec<D> c = test::off_center<D>();
+    const SimplexMesh<D> mesh = ball<D>(c, 0.25);
+    Vec<D> vel;
+    for (int a = 0; a < D; ++a) vel[a] = 0.4 - 0.3 * a;
+    const ControlRaster<D> r = rasterize_control(MeshQuery<D>(mesh), std::vector<Vec<D>>(mesh.vertices.size(), vel), g);
+    // The box full of liquid at rest; the control faces carry the shape's velocity.
+    const CellField<D> phi(g, -1.0);
+    FaceField<D> u(g);
+    std::array<std::vector<char>, D> closed;
+    for (int a = 0; a < D; ++a) closed[size_t(a)].assign(u.u[a].size(), 0);
+    for (const ControlFace<D>& f : r.faces) {
+        const Index i = g.face_index(f.axis, f.face);
+        closed[size_t(f.axis)][size_t(i)] = 1;
+        u.u[f.axis][size_t(i)] = f.u;
+    }
+    for (const PressureSolver kind : {PressureSolver::Multigrid, PressureSolver::Mic0}) {
+        CAPTURE(int(kind));
+        PoissonSystem<D> A;
+        A.set_closed_faces(&closed);
+        const Real dt = 0.01;
+        A.assemble_free_surface(phi, nullptr, u, dt, 1000, {}, 1e-3);
+        std::vector<Real> p(size_t(g.n_cells()), 0);
+        PcgSolver<D> pcg(kind);
+        const SolveResult res = pcg.solve(A, p, 1e-12, 2000);
+        CHECK(res.converged);
+        FaceField<D> v = u;
+        A.update_velocity(p, dt, v);
+        // Inside the shape (faces between two inside cells) the liquid moves as the shape does.
+        Real worst = 0;
+        for (int a = 0; a < D; ++a)
+            for_each_face(g, a, [&](const IVec<D>& f, Index i) {
+                if (f[a] == 0 || f[a] == g.res[a]) return;
+                IVec<D> lo = f;
+                lo[a] -= 1;
+                if (r.inside(lo) && r.inside(f)) worst = std::max(worst, std::abs(v.u[a][size_t(i)] - vel[a]));
+            });
+        const Real div = A.max_divergence(v);
+        const std::string name = kind == PressureSolver::Mic0 ? "MIC(0)" : "multigrid";
+        MESSAGE("D = " << D << " " << name << ": " << res.iters
+                       << " iterations; inside, |u - v_shape| at most " << worst << " m/s; max |div u| " << div << " 1/s");
+        CHECK(worst <= 1e-8 * vel.norm());
+        CHECK(div <= 1e-8 * vel.norm() / g.h);
+        // The control faces kept their velocity.
+        int changed = 0;
+        for (const ControlFace<D>& f : r.faces) changed += v.u[f.axis][size_t(g.face_index(f.axis, f.face))] != f.u;
+        CHECK(changed == 0);
+    }
 }
