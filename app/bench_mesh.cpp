@@ -12,7 +12,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <map>
 #include <random>
 
 namespace aq::app {
@@ -21,28 +20,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
-
-// Each triangle into four through its edges' midpoints (shared, so the mesh stays closed).
-SimplexMesh<3> subdivided(const SimplexMesh<3>& m) {
-    SimplexMesh<3> out;
-    out.vertices = m.vertices;
-    std::map<std::pair<int, int>, int> mid;
-    auto midpoint = [&](int a, int b) {
-        const auto key = std::minmax(a, b);
-        const auto it = mid.find(key);
-        if (it != mid.end()) return it->second;
-        out.vertices.push_back(0.5 * (m.vertices[size_t(a)] + m.vertices[size_t(b)]));
-        return mid[key] = int(out.vertices.size()) - 1;
-    };
-    for (const auto& f : m.faces) {
-        const int ab = midpoint(f[0], f[1]), bc = midpoint(f[1], f[2]), ca = midpoint(f[2], f[0]);
-        out.faces.push_back({f[0], ab, ca});
-        out.faces.push_back({f[1], bc, ab});
-        out.faces.push_back({f[2], ca, bc});
-        out.faces.push_back({ab, bc, ca});
-    }
-    return out;
-}
 
 }  // namespace
 

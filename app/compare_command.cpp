@@ -4,7 +4,7 @@
 
 #include "json_reader.h"
 #include "liquid_solver.h"
-#include "mesh_io.h"
+#include "demo_pictures.h"
 #include "mesh_picture.h"
 #include "metrics_reader.h"
 #include "output.h"
@@ -321,16 +321,12 @@ cv::Mat final_picture(const MethodResult& r, int w, int h) {
 // 3D: the run's final surface drawn from the fixed camera with its target.obj over it
 // (sim3d/mesh_picture.h), or the grey card when the run left none.
 cv::Mat final_picture_3d(const MethodResult& r, const SceneConfig& scene) {
-    sim3d::MeshView view;
-    view.domain = Vec<3>(scene.size[0], scene.size[1], scene.size[2]);
-    const std::string liquid = r.dir + "/final_liquid.obj", target = r.dir + "/target.obj";
+    const sim3d::MeshView view;  // its picture size
+    const std::string liquid = r.dir + "/final_liquid.obj";
     if (!r.completed || !fs::is_regular_file(liquid)) return final_picture(MethodResult{}, view.width, view.height);
     try {
-        SimplexMesh<3> t;
-        const bool has_target = fs::is_regular_file(target);
-        if (has_target) t = sim3d::load_mesh(target);
-        return sim3d::render_meshes(sim3d::load_mesh(liquid), has_target ? &t : nullptr, view);
-    } catch (const sim3d::MeshFileError&) {  // no liquid left to draw
+        return run_mesh_picture(liquid, r.dir, Vec<3>(scene.size[0], scene.size[1], scene.size[2]));
+    } catch (const std::runtime_error&) {
         return final_picture(MethodResult{}, view.width, view.height);
     }
 }

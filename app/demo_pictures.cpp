@@ -130,21 +130,7 @@ Vec<3> scene_domain(const std::string& dir) {
 // run's target.obj over it when there is one (3D).
 cv::Mat frame_picture(const Frame& f, const std::string& dir) {
     if (fs::path(f.path).extension() == ".png") return cv::imread(f.path, cv::IMREAD_COLOR);
-    try {
-        sim3d::MeshView view;
-        view.domain = scene_domain(dir);
-        const std::string target_path = dir + "/target.obj";
-        std::error_code ec;
-        SimplexMesh<3> target;
-        const bool has_target = fs::is_regular_file(target_path, ec);
-        if (has_target) target = sim3d::load_mesh(target_path);
-        return sim3d::render_meshes(sim3d::load_mesh(f.path), has_target ? &target : nullptr, view);
-    } catch (const sim3d::MeshFileError& e) {
-        if (std::string(e.what()).find("no faces") != std::string::npos ||
-            std::string(e.what()).find("no vertices") != std::string::npos)
-            return sim3d::render_meshes(SimplexMesh<3>(), nullptr, sim3d::MeshView{});  // no liquid left
-        throw std::runtime_error(std::string("demo pictures: ") + e.what());
-    }
+    return run_mesh_picture(f.path, dir, scene_domain(dir));
 }
 
 void write_strip(const std::string& path, const std::vector<Frame>& frames, const MetricsColumns& metrics,
@@ -219,6 +205,28 @@ bool write_iou(const std::string& path, const std::vector<Frame>& frames, const 
 }
 
 }  // namespace
+
+cv::Mat run_mesh_picture(const std::string& liquid_obj, const std::string& run_dir, const Vec<3>& domain) {
+    sim3d::MeshView view;
+    view.domain = domain;
+    SimplexMesh<3> liquid, target;
+    std::error_code ec;
+    const std::string target_path = run_dir + "/target.obj";
+    const bool has_target = fs::is_regular_file(target_path, ec);
+    try {
+        if (has_target) target = sim3d::load_mesh(target_path);
+        // A run whose liquid is gone writes an OBJ without vertices: nothing to draw but the box.
+        std::ifstream in(liquid_obj);
+        if (!in) throw std::runtime_error("pictures: cannot read '" + liquid_obj + "'");
+        std::string line;
+        bool any = false;
+        while (!any && std::getline(in, line)) any = line.rfind("v ", 0) == 0;
+        if (any) liquid = sim3d::load_mesh(liquid_obj);
+    } catch (const sim3d::MeshFileError& e) {
+        throw std::runtime_error(std::string("pictures: ") + e.what());
+    }
+    return sim3d::render_meshes(liquid, has_target ? &target : nullptr, view);
+}
 
 bool write_demo_pictures(const std::string& dir, const std::string& title, double goal_iou,
                          const std::vector<double>& times) {

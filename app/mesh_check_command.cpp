@@ -8,7 +8,6 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
-#include <filesystem>
 #include <ostream>
 
 namespace aq::app {
@@ -55,17 +54,9 @@ template <int D> int report(const std::string& path, const SimplexMesh<D>& mesh,
 
 int run_mesh_check(const std::string& path, bool json, std::ostream& out) {
     try {
+        if (sim3d::holds_polylines(path)) return report<2>(path, sim3d::load_polylines(path), json, out);
         return report<3>(path, sim3d::load_mesh(path), json, out);
     } catch (const sim3d::MeshFileError& e) {
-        // An OBJ of lines only is a 2D mesh.
-        std::string ext = std::filesystem::path(path).extension().string();
-        for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
-        if (ext == ".obj" && std::string(e.what()).find("no faces") != std::string::npos) {
-            try {
-                return report<2>(path, sim3d::load_polylines(path), json, out);
-            } catch (const sim3d::MeshFileError&) {
-            }
-        }
         throw InputError(e.what());
     }
 }

@@ -1,7 +1,6 @@
 // `aquaform morph` and `aquaform keyframes` (see morph_command.h).
 #include "morph_command.h"
 
-#include "atomic_file.h"
 #include "contour_keyframes.h"
 #include "target_image.h"
 #include "mesh_io.h"
@@ -32,18 +31,6 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double k_pi = 3.14159265358979323846;
 
-// An OBJ of 'l' lines only is 2D; one with faces 3D.
-bool is_2d_obj(const std::string& path) {
-    std::ifstream in(path);
-    std::string line;
-    bool lines = false;
-    while (std::getline(in, line)) {
-        if (line.rfind("f ", 0) == 0) return false;
-        if (line.rfind("l ", 0) == 0) lines = true;
-    }
-    return lines;
-}
-
 template <int D> SimplexMesh<D> read_key(const std::string& path) {
     try {
         if constexpr (D == 2) return sim3d::load_polylines(path);
@@ -53,24 +40,6 @@ template <int D> SimplexMesh<D> read_key(const std::string& path) {
     }
 }
 
-// 2D polylines as OBJ 'v x y 0' and 'l' lines, one line per segment chain.
-void write_polylines(const std::string& path, const SimplexMesh<2>& m) {
-    write_atomically(path, [&](const std::string& tmp) {
-        std::ofstream f(tmp);
-        char buf[96];
-        for (const auto& v : m.vertices) {
-            std::snprintf(buf, sizeof buf, "v %.9g %.9g 0\n", v.x(), v.y());
-            f << buf;
-        }
-        for (const auto& s : m.faces) f << "l " << s[0] + 1 << " " << s[1] + 1 << "\n";
-        return bool(f);
-    });
-}
-
-template <int D> void write_frame(const std::string& path, const SimplexMesh<D>& m) {
-    if constexpr (D == 2) write_polylines(path, m);
-    else sim3d::write_obj(path, m);
-}
 
 template <int D> MorphOptions<D> read_constraints(const std::string& file, int inbetweens) {
     MorphOptions<D> o;
@@ -192,17 +161,15 @@ template <int D> int morph_dim(const MorphOptionsCli& c, std::ostream& out) {
     make_dirs(dir);
     std::string csv = "frame,volume,goal,error_pct,linear_volume,linear_error_pct\n";
     double worst = 0, worst_linear = 0;
-    std::vector<double> goals, errors, linear_errors;
+    const std::vector<double> goals = morph_goal_volumes(keys, c.inbetweens);
+    std::vector<double> errors, linear_errors;
     for (size_t f = 0; f < frames.size(); ++f) {
         char name[32];
         std::snprintf(name, sizeof name, "/%04u.obj", unsigned(f));
-        write_frame<D>(dir + name, frames[f]);
-        const int gap = std::min(int(f) / (c.inbetweens + 1), int(keys.size()) - 2);
-        const double s = double(int(f) - gap * (c.inbetweens + 1)) / (c.inbetweens + 1);
-        const double goal = (1 - s) * keys[size_t(gap)].signed_volume() + s * keys[size_t(gap + 1)].signed_volume();
+        sim3d::write_obj(dir + name, frames[f]);
+        const double goal = goals[f];
         const double v = frames[f].signed_volume(), vl = linear[f].signed_volume();
         const double e = 100 * (v - goal) / goal, el = 100 * (vl - goal) / goal;
-        goals.push_back(goal);
         errors.push_back(e);
         linear_errors.push_back(el);
         worst = std::max(worst, std::abs(e));
@@ -280,7 +247,7 @@ int run_morph(const MorphOptionsCli& c, std::ostream& out) {
         std::error_code ec;
         if (!fs::is_regular_file(k, ec)) throw InputError(k + ": no such file");
     }
-    return is_2d_obj(c.keys.front()) ? morph_dim<2>(c, out) : morph_dim<3>(c, out);
+    return sim3d::holds_polylines(c.keys.front()) ? morph_dim<2>(c, out) : morph_dim<3>(c, out);
 }
 
 int run_keyframes(const std::string& mesh, const std::string& out_dir, const Deformation& d, std::ostream& out) {
@@ -289,15 +256,12 @@ int run_keyframes(const std::string& mesh, const std::string& out_dir, const Def
     if (!fs::is_regular_file(mesh, ec)) throw InputError(mesh + ": no such file");
     const std::string dir = out_dir.empty() ? "out/keyframes" : out_dir;
     make_dirs(dir);
-    if (is_2d_obj(mesh)) {
-        const SimplexMesh<2> m = read_key<2>(mesh);
-        write_polylines(dir + "/key0.obj", m);
-        write_polylines(dir + "/key1.obj", deformed(m, d));
-    } else {
-        const SimplexMesh<3> m = read_key<3>(mesh);
+    const auto write_pair = [&](const auto& m) {
         sim3d::write_obj(dir + "/key0.obj", m);
         sim3d::write_obj(dir + "/key1.obj", deformed(m, d));
-    }
+    };
+    if (sim3d::holds_polylines(mesh)) write_pair(read_key<2>(mesh));
+    else write_pair(read_key<3>(mesh));
     out << "aquaform keyframes: " << dir << "/key0.obj (the mesh) and " << dir << "/key1.obj (deformed)\n";
     return 0;
 }
@@ -328,8 +292,8 @@ int run_keyframes_from_images(const std::string& a, const std::string& b, const 
     key[1] = sim2d::matched_to(key[0], key[1]);
     const std::string dir = out_dir.empty() ? "out/keyframes" : out_dir;
     make_dirs(dir);
-    write_polylines(dir + "/key0.obj", key[0]);
-    write_polylines(dir + "/key1.obj", key[1]);
+    sim3d::write_obj(dir + "/key0.obj", key[0]);
+    sim3d::write_obj(dir + "/key1.obj", key[1]);
     char line[256];
     std::snprintf(line, sizeof line, "aquaform keyframes: %s/key0.obj and key1.obj, %d vertices each, areas %.4g and %.4g m^2\n",
                   dir.c_str(), vertices, key[0].signed_volume(), key[1].signed_volume());

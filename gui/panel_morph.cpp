@@ -27,12 +27,7 @@ template <int D> MorphResultView run(const std::vector<SimplexMesh<D>>& keys, in
         check_keyframes(keys);
         const std::vector<SimplexMesh<D>> lin = morph_linear(keys, T);
         std::vector<SimplexMesh<D>> frames = lin;
-        std::vector<double> goal(lin.size());
-        for (size_t f = 0; f < lin.size(); ++f) {
-            const int gap = std::min(int(f) / (T + 1), int(keys.size()) - 2);
-            const double s = double(int(f) - gap * (T + 1)) / (T + 1);
-            goal[f] = (1 - s) * keys[size_t(gap)].signed_volume() + s * keys[size_t(gap + 1)].signed_volume();
-        }
+        const std::vector<double> goal = morph_goal_volumes(keys, T);
         if (volume) {
             MorphOptions<D> o;
             o.inbetweens = T;
@@ -54,14 +49,6 @@ template <int D> MorphResultView run(const std::vector<SimplexMesh<D>>& keys, in
     return v;
 }
 
-bool is_2d_obj(const std::string& path) {
-    try {
-        sim3d::load_mesh(path);
-        return false;
-    } catch (const sim3d::MeshFileError&) {
-        return true;  // no faces: read as polylines (and fail there if it is no mesh at all)
-    }
-}
 
 }  // namespace
 
@@ -96,13 +83,8 @@ void morph_panel(PanelContext& ctx) {
                     const std::string dir = (std::filesystem::temp_directory_path() / "aquaform-morph-keys").string();
                     std::filesystem::create_directories(dir);
                     // Written as OBJ polylines, so the keyframes can also be morphed headless.
-                    for (const auto& [name, mesh] : {std::pair{std::string("/source.obj"), a}, std::pair{std::string("/target.obj"), b}}) {
-                        std::FILE* f = std::fopen((dir + name).c_str(), "w");
-                        if (!f) throw std::runtime_error("cannot write " + dir + name);
-                        for (const auto& v : mesh.vertices) std::fprintf(f, "v %.9g %.9g 0\n", v.x(), v.y());
-                        for (const auto& e : mesh.faces) std::fprintf(f, "l %d %d\n", e[0] + 1, e[1] + 1);
-                        std::fclose(f);
-                    }
+                    sim3d::write_obj(dir + "/source.obj", a);
+                    sim3d::write_obj(dir + "/target.obj", b);
                     m.keys = {dir + "/source.obj", dir + "/target.obj"};
                     s.say("keyframes: the painted source and target, 200 vertices each (" + dir + ")");
                 } catch (const std::exception& e) {
@@ -128,7 +110,7 @@ void morph_panel(PanelContext& ctx) {
             try {
                 for (const std::string& k : keys)
                     if (!std::filesystem::is_regular_file(k)) throw std::runtime_error("'" + k + "': no such file");
-                if (is_2d_obj(keys.front())) {
+                if (sim3d::holds_polylines(keys.front())) {
                     std::vector<SimplexMesh<2>> k2;
                     for (const std::string& k : keys) k2.push_back(sim3d::load_polylines(k));
                     return run<2>(k2, T, volume, rounds);

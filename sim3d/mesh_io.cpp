@@ -336,6 +336,18 @@ SimplexMesh<3> load_mesh(const std::string& path) {
     return mesh;
 }
 
+bool holds_polylines(const std::string& path) {
+    if (lower_extension(path) != ".obj") return false;
+    std::ifstream in(path, std::ios::binary);
+    std::string line;
+    bool lines = false;
+    while (std::getline(in, line)) {
+        if (line.rfind("f ", 0) == 0) return false;
+        if (line.rfind("l ", 0) == 0) lines = true;
+    }
+    return lines;
+}
+
 SimplexMesh<2> load_polylines(const std::string& path) {
     if (lower_extension(path) != ".obj") fail(path, "2D shapes are read from OBJ files ('v x y' and 'l' lines)");
     const ObjData obj = read_obj(path);

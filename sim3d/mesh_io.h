@@ -20,6 +20,10 @@ struct MeshFileError : std::runtime_error {
 // never read). Vertices are shared where the file shares them.
 SimplexMesh<3> load_mesh(const std::string& path);
 
+// Whether the file is a 2D mesh: an .obj with 'l' lines and no 'f' faces (a missing or unreadable
+// file is not; load_mesh or load_polylines then says why).
+bool holds_polylines(const std::string& path);
+
 // A 2D mesh: the closed polylines of an OBJ file's `l` lines (x and y of each `v`; z ignored). A
 // line whose last vertex is not its first is closed by a segment back to it.
 SimplexMesh<2> load_polylines(const std::string& path);

@@ -27,4 +27,17 @@ void write_obj(const std::string& path, const SimplexMesh<3>& mesh) {
     });
 }
 
+void write_obj(const std::string& path, const SimplexMesh<2>& mesh) {
+    write_atomically(path, [&](const std::string& tmp) {
+        std::FILE* file = std::fopen(tmp.c_str(), "wb");
+        if (!file) return false;
+        bool ok = true;
+        for (const Vec<2>& x : mesh.vertices)
+            if (ok) ok = std::fprintf(file, "v %.9g %.9g 0\n", x.x(), x.y()) > 0;
+        for (const auto& s : mesh.faces)
+            if (ok) ok = std::fprintf(file, "l %d %d\n", s[0] + 1, s[1] + 1) > 0;
+        return std::fclose(file) == 0 && ok;
+    });
+}
+
 }  // namespace aq::sim3d

@@ -10,5 +10,7 @@ namespace aq::sim3d {
 // file in the same folder and renamed, so a reader never sees half a file; throws
 // std::runtime_error naming the path when the file cannot be written.
 void write_obj(const std::string& path, const SimplexMesh<3>& mesh);
+// 2D polylines: "v x y 0" lines, then one "l i j" line a segment (load_polylines reads them back).
+void write_obj(const std::string& path, const SimplexMesh<2>& mesh);
 
 }  // namespace aq::sim3d

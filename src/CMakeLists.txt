@@ -11,6 +11,7 @@ add_library(aquaform_core STATIC
   advect.cpp
   extrapolate.cpp
   poisson.cpp
+  poisson_null_space.cpp
   pcg.cpp
   multigrid.cpp
   kinematic.cpp

@@ -111,6 +111,17 @@ template <int D> void check_keyframes(const std::vector<SimplexMesh<D>>& keys, c
     }
 }
 
+template <int D> std::vector<double> morph_goal_volumes(const std::vector<SimplexMesh<D>>& keys, int T) {
+    const int n_keys = int(keys.size()), N = (n_keys - 1) * (T + 1) + 1;
+    std::vector<double> goal(static_cast<size_t>(N));
+    for (int f = 0; f < N; ++f) {
+        const int k = std::min(f / (T + 1), n_keys - 2);
+        const Real s = Real(f - k * (T + 1)) / (T + 1);
+        goal[size_t(f)] = (1 - s) * keys[size_t(k)].signed_volume() + s * keys[size_t(k + 1)].signed_volume();
+    }
+    return goal;
+}
+
 template <int D> std::vector<SimplexMesh<D>> morph_linear(const std::vector<SimplexMesh<D>>& keys, int inbetweens) {
     const int T = inbetweens;
     std::vector<SimplexMesh<D>> frames;
@@ -201,12 +212,7 @@ template <int D> MorphResult<D> morph_volume(const std::vector<SimplexMesh<D>>& 
     const Dense AEvel = Ainv * Evel;
 
     MorphResult<D> result;
-    result.goal_volume.resize(size_t(N));
-    for (int f = 0; f < N; ++f) {
-        const int k = std::min(f / (T + 1), n_keys - 2);
-        const Real s = Real(f - k * (T + 1)) / (T + 1);
-        result.goal_volume[size_t(f)] = (1 - s) * key_volume[size_t(k)] + s * key_volume[size_t(k + 1)];
-    }
+    result.goal_volume = morph_goal_volumes(keys, T);
     std::vector<SimplexMesh<D>> frames = linear;
     const auto volume_error = [&](const std::vector<SimplexMesh<D>>& fr) {
         Real worst = 0;
@@ -330,6 +336,8 @@ template <int D> MorphResult<D> morph_volume(const std::vector<SimplexMesh<D>>& 
 
 template MorphResult<2> morph_volume<2>(const std::vector<SimplexMesh<2>>&, const MorphOptions<2>&);
 template MorphResult<3> morph_volume<3>(const std::vector<SimplexMesh<3>>&, const MorphOptions<3>&);
+template std::vector<double> morph_goal_volumes<2>(const std::vector<SimplexMesh<2>>&, int);
+template std::vector<double> morph_goal_volumes<3>(const std::vector<SimplexMesh<3>>&, int);
 template std::vector<SimplexMesh<2>> morph_linear<2>(const std::vector<SimplexMesh<2>>&, int);
 template std::vector<SimplexMesh<3>> morph_linear<3>(const std::vector<SimplexMesh<3>>&, int);
 template void check_keyframes<2>(const std::vector<SimplexMesh<2>>&, const std::vector<std::string>&);

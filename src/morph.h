@@ -50,6 +50,10 @@ struct MorphError : std::runtime_error {
 // constraint.
 template <int D> MorphResult<D> morph_volume(const std::vector<SimplexMesh<D>>& keys, const MorphOptions<D>& options);
 
+// Each frame's goal volume (area in 2D): the keyframes' volumes spread linearly over each gap of
+// `inbetweens` frames, the frame layout of morph_volume and morph_linear.
+template <int D> std::vector<double> morph_goal_volumes(const std::vector<SimplexMesh<D>>& keys, int inbetweens);
+
 // Linear interpolation of the vertices between the keyframes, the same frame layout (the baseline).
 template <int D> std::vector<SimplexMesh<D>> morph_linear(const std::vector<SimplexMesh<D>>& keys, int inbetweens);
 

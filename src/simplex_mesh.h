@@ -43,6 +43,10 @@ template <int D> struct SimplexMesh {
     Real signed_volume() const;
 };
 
+// Each triangle into four through its edges' midpoints, shared between neighbours (a closed mesh
+// stays closed and keeps its orientation): four times the faces.
+SimplexMesh<3> subdivided(const SimplexMesh<3>& mesh);
+
 // Edge topology and degenerate faces. A face with a repeated vertex counts as degenerate and
 // contributes only its proper edges.
 template <int D> MeshCheck check(const SimplexMesh<D>& mesh);

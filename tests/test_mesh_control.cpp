@@ -2,65 +2,20 @@
 // inside and its closed pockets, the staircase faces' fluxes against analytic motions, the
 // regions a thin neck seals off, and the flux correction to each region's volume change.
 #include "mesh_control.h"
+#include "mesh_helpers.h"
 #include "pcg.h"
 #include "poisson.h"
 #include "test_helpers.h"
 
 #include <Eigen/Geometry>
 
-#include <map>
 
 using namespace aq;
 
 namespace {
 
-// A sphere's mesh about c of radius r, outward: a regular polygon in 2D, a subdivided icosahedron in 3D.
-template <int D> SimplexMesh<D> ball(const Vec<D>& c, Real r);
-
-template <> SimplexMesh<2> ball<2>(const Vec<2>& c, Real r) {
-    SimplexMesh<2> m;
-    const int n = 128;
-    for (int k = 0; k < n; ++k) {
-        const Real t = 2 * M_PI * k / n;
-        m.vertices.push_back(c + r * Vec<2>(std::cos(t), std::sin(t)));
-        m.faces.push_back({k, (k + 1) % n});
-    }
-    return m;
-}
-
-template <> SimplexMesh<3> ball<3>(const Vec<3>& c, Real r) {
-    const Real t = (1 + std::sqrt(5.0)) / 2;
-    std::vector<Vec<3>> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                             {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-    std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                                         {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                         {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                                         {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-    for (auto& x : v) x.normalize();
-    for (int level = 0; level < 3; ++level) {
-        std::map<std::pair<int, int>, int> mid;
-        auto midpoint = [&](int a, int b) {
-            const auto key = std::minmax(a, b);
-            auto it = mid.find(key);
-            if (it != mid.end()) return it->second;
-            v.push_back((v[size_t(a)] + v[size_t(b)]).normalized());
-            return mid[key] = int(v.size()) - 1;
-        };
-        std::vector<std::array<int, 3>> g;
-        for (const auto& tri : f) {
-            const int ab = midpoint(tri[0], tri[1]), bc = midpoint(tri[1], tri[2]), ca = midpoint(tri[2], tri[0]);
-            g.push_back({tri[0], ab, ca});
-            g.push_back({tri[1], bc, ab});
-            g.push_back({tri[2], ca, bc});
-            g.push_back({ab, bc, ca});
-        }
-        f = g;
-    }
-    SimplexMesh<3> m;
-    for (const auto& x : v) m.vertices.push_back(c + r * x);
-    m.faces = f;
-    return m;
-}
+// A ball's mesh: 128 sides in 2D, 1280 triangles in 3D.
+template <int D> SimplexMesh<D> ball(const Vec<D>& c, Real r) { return test::sphere_mesh<D>(c, r, D == 2 ? 128 : 3); }
 
 template <int D> SimplexMesh<D> joined(const SimplexMesh<D>& a, const SimplexMesh<D>& b) {
     SimplexMesh<D> m = a;

@@ -1,5 +1,6 @@
 // Closest points, winding numbers and signed distances of meshes (src/mesh_query.h, mesh_sdf.h),
 // against a sphere's analytic answers and the reference meshes' volumes (meshes/README.md).
+#include "mesh_helpers.h"
 #include "mesh_io.h"
 #include "mesh_query.h"
 #include "mesh_sdf.h"
@@ -8,60 +9,13 @@
 
 #include <Eigen/Geometry>
 
-#include <map>
 #include <random>
 
 using namespace aq;
 
 namespace {
 
-// A sphere's mesh about c of radius r, outward: a regular polygon of n sides in 2D, an
-// icosahedron subdivided `n` times in 3D.
-template <int D> SimplexMesh<D> sphere_mesh(const Vec<D>& c, Real r, int n);
-
-template <> SimplexMesh<2> sphere_mesh<2>(const Vec<2>& c, Real r, int n) {
-    SimplexMesh<2> m;
-    for (int k = 0; k < n; ++k) {
-        const Real t = 2 * M_PI * k / n;
-        m.vertices.push_back(c + r * Vec<2>(std::cos(t), std::sin(t)));
-        m.faces.push_back({k, (k + 1) % n});
-    }
-    return m;
-}
-
-template <> SimplexMesh<3> sphere_mesh<3>(const Vec<3>& c, Real r, int n) {
-    const Real t = (1 + std::sqrt(5.0)) / 2;
-    std::vector<Vec<3>> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                             {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-    std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                                         {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                         {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                                         {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-    for (auto& x : v) x.normalize();
-    for (int level = 0; level < n; ++level) {
-        std::map<std::pair<int, int>, int> mid;
-        auto midpoint = [&](int a, int b) {
-            const auto key = std::minmax(a, b);
-            auto it = mid.find(key);
-            if (it != mid.end()) return it->second;
-            v.push_back((v[size_t(a)] + v[size_t(b)]).normalized());
-            return mid[key] = int(v.size()) - 1;
-        };
-        std::vector<std::array<int, 3>> g;
-        for (const auto& tri : f) {
-            const int ab = midpoint(tri[0], tri[1]), bc = midpoint(tri[1], tri[2]), ca = midpoint(tri[2], tri[0]);
-            g.push_back({tri[0], ab, ca});
-            g.push_back({tri[1], bc, ab});
-            g.push_back({tri[2], ca, bc});
-            g.push_back({ab, bc, ca});
-        }
-        f = g;
-    }
-    SimplexMesh<3> m;
-    for (const auto& x : v) m.vertices.push_back(c + r * x);
-    m.faces = f;
-    return m;
-}
+using test::sphere_mesh;
 
 // How far the flat faces lie inside the sphere at most: r minus the nearest face plane's distance.
 template <int D> Real chord_error(const SimplexMesh<D>& m, const Vec<D>& c, Real r) {
